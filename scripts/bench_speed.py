@@ -21,6 +21,7 @@ import math
 import os
 import platform
 import resource
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -70,8 +71,8 @@ class Timers:
 
 
 def count_pairs(sim) -> int:
-    """Interacting pairs (i, j != i within 2 h_ij) of the current state, each counted once per
-    direction, as the gather loop visits them."""
+    """Interacting pairs (i < j within 2 h_ij, not both solid) of the current state, each
+    counted once, as the pair loop evaluates them."""
     import numpy as np
     from scipy.spatial import cKDTree
 
@@ -81,10 +82,12 @@ def count_pairs(sim) -> int:
         return 0
     i, j = pairs[:, 0], pairs[:, 1]
     r = np.hypot(sim.x[i] - sim.x[j], sim.y[i] - sim.y[j])
-    return 2 * int(np.count_nonzero(r < sim.h[i] + sim.h[j]))
+    fluid = sim.kind == 0
+    return int(np.count_nonzero((r < sim.h[i] + sim.h[j]) & (fluid[i] | fluid[j])))
 
 
-def bench_one(case_path, overrides, target_particles, threads, steps, warmup, with_output):
+def bench_one(case_path, overrides, target_particles, threads, steps, warmup, with_output,
+              started=None):
     import numba
 
     from sphwave_cli.case import load_case
@@ -101,7 +104,10 @@ def bench_one(case_path, overrides, target_particles, threads, steps, warmup, wi
         case = load_case(case_path, list(overrides) + [f"particles.dx={dx!r}"])
     scene = build_scene(case)
     sim = Simulation(case, scene)
-    for _ in range(warmup):
+    sim.step()
+    # interpreter start to the end of the first step: imports, scene, numba cache load
+    startup = time.perf_counter() - started if started is not None else float("nan")
+    for _ in range(warmup - 1):
         sim.step()
     timers = Timers()
     originals = [(simmod, n, timers.wrap(simmod, n)) for n in ("pressure_terms", "sps_stress",
@@ -137,7 +143,8 @@ def bench_one(case_path, overrides, target_particles, threads, steps, warmup, wi
             "particle_steps_per_s": n * steps / wall, "pairs_per_step": pairs,
             "pair_interactions_per_s": pairs * steps * evals / wall,
             "shares": shares, "snapshot_write_s": out_seconds,
-            "peak_rss_mb": peak_kb / 1024, "bytes_per_particle_peak": peak_kb * 1024 / n}
+            "peak_rss_mb": peak_kb / 1024, "bytes_per_particle_peak": peak_kb * 1024 / n,
+            "startup_s": startup}
 
 
 def main(argv=None):
@@ -163,13 +170,14 @@ def main(argv=None):
                      ("none of the three", ["physics.sps=false", "physics.xsph_eps=0",
                                             "physics.laminar_viscosity=false"])]
     rows = []
+    md = Path(args.json).with_suffix(".md")
     print(f"{'variant':22s} {'particles':>9s} {'thr':>3s} {'steps':>5s} {'wall s':>7s} "
           f"{'M p-steps/s':>11s} {'M pairs/s':>9s}  time shares", flush=True)
     for label, extra in variants:
         for n in sizes:
             for t in threads:
                 steps = args.steps if not n or n <= 100000 else max(args.steps // 5, 20)
-                r = bench_one(args.case, args.overrides + extra, n, t, steps, args.warmup, True)
+                r = bench_in_child(args.case, args.overrides + extra, n, t, steps, args.warmup)
                 r["variant"] = label
                 rows.append(r)
                 shares = " ".join(f"{k} {100 * v:.0f}%" for k, v in r["shares"].items())
@@ -180,8 +188,56 @@ def main(argv=None):
            "case": args.case, "overrides": args.overrides, "results": rows}
     Path(args.json).parent.mkdir(parents=True, exist_ok=True)
     Path(args.json).write_text(json.dumps(doc, indent=2) + "\n")
-    print(f"wrote {args.json}")
+    md.write_text(markdown(doc))
+    print(f"wrote {args.json} and {md}")
+
+
+def bench_in_child(case, overrides, n, threads, steps, warmup) -> dict:
+    """One measurement in a fresh interpreter: its own thread pool, and its own peak memory
+    (ru_maxrss never goes down within a process)."""
+    spec = json.dumps({"case": case, "overrides": overrides, "n": n, "threads": threads,
+                       "steps": steps, "warmup": warmup})
+    out = subprocess.run([sys.executable, __file__, "--child", spec], capture_output=True,
+                         text=True, check=False)
+    if out.returncode != 0:
+        raise SystemExit(f"benchmark child failed ({spec}):\n{out.stderr[-2000:]}")
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def child(spec: str) -> None:
+    """The --child entry point: time one configuration, print its JSON on the last line."""
+    t0 = time.perf_counter()
+    a = json.loads(spec)
+    r = bench_one(a["case"], a["overrides"], a["n"], a["threads"], a["steps"], a["warmup"], True,
+                  started=t0)
+    print(json.dumps(r))
+
+
+def markdown(doc: dict) -> str:
+    m = doc["machine"]
+    lines = [f"# Speed: {Path(doc['case']).name}", "",
+             f"Command: `python scripts/{doc['command']}`  ",
+             f"Machine: {m['cpu']}, {m['cores']} cores, Python {m['python']}, numba {m['numba']}  ",
+             f"Date: {time.strftime('%Y-%m-%d %H:%M', time.gmtime())} UTC", "",
+             "Each row is a fresh process: warm-up steps first (numba cache load, thread pool), "
+             "then the timed steps (no output; the write of one VTU snapshot is timed after them); "
+             "peak memory is the "
+             "process's peak RSS (interpreter, numba and LLVM included), per particle.", "",
+             "| variant | particles | threads | steps | wall s | M particle-steps/s | "
+             "M pair evaluations/s | first step after s | snapshot s | peak RSS MB | "
+             "bytes/particle | time shares |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in doc["results"]:
+        shares = ", ".join(f"{k} {100 * v:.0f} %" for k, v in r["shares"].items())
+        lines.append(f"| {r['variant']} | {r['particles']} | {r['threads']} | {r['steps']} | "
+                     f"{r['wall_s']:.2f} | {r['particle_steps_per_s'] / 1e6:.2f} | "
+                     f"{r['pair_interactions_per_s'] / 1e6:.1f} | {r['startup_s']:.2f} | "
+                     f"{r['snapshot_write_s']:.3f} | "
+                     f"{r['peak_rss_mb']:.0f} | {r['bytes_per_particle_peak']:.0f} | {shares} |")
+    return "\n".join(lines) + "\n"
 
 
 if __name__ == "__main__":
-    main()
+    if len(sys.argv) == 3 and sys.argv[1] == "--child":
+        child(sys.argv[2])
+    else:
+        main()

@@ -1,8 +1,10 @@
 r"""The fused pair loop: every enabled term of the paper's model in one pass over neighbours.
 
-Gather form: each particle sums over its own neighbours and writes only its own rates, so the
-loop over particles runs in parallel with no write conflicts (at the price of visiting every
-pair twice). Eq. 11 needs the SPS stress of both particles of a pair: the pass accumulates the
+Each pair is evaluated once and given to both particles (the kernel, its gradient and every
+term are symmetric or antisymmetric in a and b): half the distance checks and kernel
+evaluations of a gather loop, which visits every pair from both sides. Threads take stripes of
+cell rows that cannot write the same particle (see ``compute_rates``); the sums come out the
+same, bit for bit, for any thread count. Eq. 11 needs the SPS stress of both particles of a pair: the pass accumulates the
 velocity gradient, ``sps_stress`` turns it into the stress (O(N)), and the next pass uses it,
 one step late, instead of a separate gradient pass first.
 
@@ -39,6 +41,8 @@ from sphwave_cli.sph.eos import tait_pressure
 from sphwave_cli.sph.kernels import SIGMA_2D, shape_f, shape_w
 
 FLUID = 0
+# Independent queues of stripes for the threads of the pair loop (at least the thread count).
+LANES = 16
 
 # error_model="numpy": a float division by zero gives inf/NaN (caught by the guard) instead of
 # a per-division zero check; these loops are all float arithmetic.
@@ -112,9 +116,81 @@ def compute_rates(x, y, vx, vy, rho, vol, mass, h, kind, pterm, cell, start, ind
     Outputs: drho (continuity), ax/ay (acceleration, with gravity), xvx/xvy (XSPH correction),
     a_over_h (0 for walls) and mu_max = max_b h |u_ab . x_ab| / (x_ab^2 + 0.01 h^2), the rate
     at which neighbours close in, a speed that adds to c in the acoustic time-step limit (as in
-    SPHysics and DualSPHysics). The maxima are taken by the caller: a max-reduction across this
-    prange defeats numba's reduction analysis.
+    SPHysics and DualSPHysics). The maxima are taken by the caller.
+
+    Each pair is visited once (half stencil) and its contributions go to both particles. The
+    rows of cells are grouped in stripes ``reach`` rows high; a stripe's pairs touch only its
+    own rows and the ``reach`` rows above, so the even stripes can run in parallel, then the odd
+    ones, with no two threads writing the same particle. Every particle sums its pairs in the
+    same order whatever the thread count: the result does not depend on it.
     """
+    width = max(reach, 1)
+    n_stripes = (ncy + width - 1) // width
+    for parity in range(2):
+        # lane w takes stripes parity + 2 w, parity + 2 (w + LANES), ...: interleaved, so the
+        # water (often in the lowest rows) is shared out among the lanes, and the lanes among
+        # the threads
+        for lane in prange(LANES):
+            if parity == 1 and lane == 0:
+                # rows of stripe 0 are complete after the even pass (nothing below them)
+                _finish_rows(start[0], start[min(width, ncy) * ncx], index, kind, h, gx, gy,
+                             ax, ay, a_over_h)
+            for stripe in range(parity + 2 * lane, n_stripes, 2 * LANES):
+                row0 = stripe * width
+                row1 = min(row0 + width, ncy)
+                # the rows this stripe writes: its own and those of the next stripe
+                k_own, k_end = start[row0 * ncx], start[min(row0 + 2 * width, ncy) * ncx]
+                if parity == 0:
+                    _zero_rows(k_own, k_end, index, drho, ax, ay, xvx, xvy, mu_max, grad)
+                _stripe_pairs(k_own, start[row1 * ncx], x, y, vx, vy, rho, vol, mass, h, kind,
+                              pterm, cell, start, index, ncx, ncy, reach, h_const, r0, D, nu,
+                              art, xsph_eps, ddiff, sps, grad, drho, ax, ay, xvx, xvy, mu_max)
+                if parity == 1:
+                    # both stripes that touch these rows are done
+                    _finish_rows(k_own, k_end, index, kind, h, gx, gy, ax, ay, a_over_h)
+
+
+@njit(cache=True)
+def _zero_rows(k0, k1, index, drho, ax, ay, xvx, xvy, mu_max, grad):
+    """Zero the sums of the particles index[k0:k1] before their first pair."""
+    for k in range(k0, k1):
+        i = index[k]
+        drho[i] = 0.0
+        ax[i] = 0.0
+        ay[i] = 0.0
+        xvx[i] = 0.0
+        xvy[i] = 0.0
+        mu_max[i] = 0.0
+        if grad is not None:
+            grad[0][i] = 0.0
+            grad[1][i] = 0.0
+            grad[2][i] = 0.0
+            grad[3][i] = 0.0
+
+
+@njit(cache=True)
+def _finish_rows(k0, k1, index, kind, h, gx, gy, ax, ay, a_over_h):
+    """Gravity and |a| / h for the particles index[k0:k1], once all their pairs are summed."""
+    for k in range(k0, k1):
+        i = index[k]
+        if kind[i] == FLUID:
+            a_x = ax[i] + gx
+            a_y = ay[i] + gy
+            ax[i] = a_x
+            ay[i] = a_y
+            a_over_h[i] = math.sqrt(a_x * a_x + a_y * a_y) / h[i]
+        else:
+            a_over_h[i] = 0.0
+
+
+@njit(cache=True, error_model="numpy", fastmath=True)
+def _stripe_pairs(k_first, k_last, x, y, vx, vy, rho, vol, mass, h, kind, pterm, cell, start, index,
+                  ncx, ncy, reach, h_const, r0, D, nu, art, xsph_eps, ddiff, sps, grad,
+                  drho, ax, ay, xvx, xvy, mu_max):
+    """Every pair whose first particle is index[k_first:k_last] (whole rows of cells): the rest of
+    its own cell and the ``reach`` cells to its right, and the 2 reach + 1 cells of each of the
+    ``reach`` rows above. Sums for the first particle stay in registers; the second particle's
+    are added to the arrays directly."""
     r0_2 = r0 * r0
     if h_const is not None:
         c_h = h_const
@@ -122,9 +198,11 @@ def compute_rates(x, y, vx, vy, rho, vol, mass, h, kind, pterm, cell, start, ind
         c_nf = SIGMA_2D * c_inv_h ** 4
         c_nw = SIGMA_2D * c_inv_h ** 2
         c_cut2 = 4.0 * h_const * h_const
-    for i in prange(x.shape[0]):
+    for k in range(k_first, k_last):
+        i = index[k]
         xi, yi, vxi, vyi, rhoi, hi, pi = x[i], y[i], vx[i], vy[i], rho[i], h[i], pterm[i]
-        is_fluid = kind[i] == FLUID
+        mi, voli = mass[i], vol[i]
+        fluid_i = kind[i] == FLUID
         d_rho = 0.0
         a_x = 0.0
         a_y = 0.0
@@ -135,11 +213,18 @@ def compute_rates(x, y, vx, vy, rho, vol, mass, h, kind, pterm, cell, start, ind
         g_xy = 0.0
         g_yx = 0.0
         g_yy = 0.0
-        y0, y1, x0, x1 = _row_range(cell[i], ncx, ncy, reach)
-        for oy in range(y0, y1):
-            for k in range(start[oy * ncx + x0], start[oy * ncx + x1 + 1]):
-                j = index[k]
-                if not is_fluid and kind[j] != FLUID:
+        c = cell[i]
+        cx, cy = c % ncx, c // ncx
+        x0, x1 = max(cx - reach, 0), min(cx + reach, ncx - 1)
+        for oy in range(cy, min(cy + reach + 1, ncy)):
+            if oy == cy:  # the rest of its own cell and the cells to its right
+                lo, hi_k = k + 1, start[cy * ncx + x1 + 1]
+            else:
+                lo, hi_k = start[oy * ncx + x0], start[oy * ncx + x1 + 1]
+            for kk in range(lo, hi_k):
+                j = index[kk]
+                fluid_j = kind[j] == FLUID
+                if not (fluid_i or fluid_j):
                     # solid-solid pairs (one wall, or the paddle sliding over the floor) add
                     # nothing: walls take density from the fluid only, as in DualSPHysics; a
                     # paddle-floor pair would otherwise ratchet the floor's clamped density up
@@ -148,7 +233,7 @@ def compute_rates(x, y, vx, vy, rho, vol, mass, h, kind, pterm, cell, start, ind
                 dy = yi - y[j]
                 r2 = dx * dx + dy * dy
                 if h_const is not None:
-                    if r2 >= c_cut2 or j == i:
+                    if r2 >= c_cut2:
                         continue
                     hij = c_h
                     inv_h = c_inv_h
@@ -156,7 +241,7 @@ def compute_rates(x, y, vx, vy, rho, vol, mass, h, kind, pterm, cell, start, ind
                     nw = c_nw
                 else:
                     hij = 0.5 * (hi + h[j])
-                    if r2 >= 4.0 * hij * hij or j == i:
+                    if r2 >= 4.0 * hij * hij:
                         continue
                     inv_h = 1.0 / hij
                     nw = SIGMA_2D * inv_h * inv_h
@@ -167,65 +252,97 @@ def compute_rates(x, y, vx, vy, rho, vol, mass, h, kind, pterm, cell, start, ind
                 du = vxi - vx[j]
                 dv = vyi - vy[j]
                 u_dot_x = du * dx + dv * dy
-                mj = mass[j]
-                d_rho += mj * u_dot_x * f
-                if not is_fluid:
-                    continue
+                mj, volj = mass[j], vol[j]
+                # Eq. 3: u_ab . grad_a W_ab is the same seen from either particle
+                cont = u_dot_x * f
+                d_rho += mj * cont
+                drho[j] += mi * cont
                 eta2 = 0.01 * hij * hij
                 inv_r2_eta2 = 1.0 / (r2 + eta2)
-                mu_i = max(mu_i, hij * abs(u_dot_x) * inv_r2_eta2)
-                # Eq. 5, symmetric pressure gradient
-                coef = -mj * (pi + pterm[j]) * f
+                mu_ij = hij * abs(u_dot_x) * inv_r2_eta2
+                # Eq. 5, symmetric pressure gradient; the force on b is minus that on a, with m_a
+                coef = -(pi + pterm[j]) * f
                 if nu is not None:  # Eq. 6 with nu_a = nu_b = nu
-                    coef += mj * 16.0 * nu / (rhoi + rho[j]) * u_dot_x * inv_r2_eta2 * f
+                    coef += 16.0 * nu / (rhoi + rho[j]) * u_dot_x * inv_r2_eta2 * f
                 if art is not None:
                     if u_dot_x < 0.0:
                         mu = hij * u_dot_x * inv_r2_eta2
-                        coef += mj * art[0] * art[1] * mu / (0.5 * (rhoi + rho[j])) * f
-                a_x += coef * dx
-                a_y += coef * dy
+                        coef += art[0] * art[1] * mu / (0.5 * (rhoi + rho[j])) * f
+                f_x = coef * dx
+                f_y = coef * dy
                 if sps is not None:  # Eq. 11
                     t_xx = sps[0][i] + sps[0][j]
                     t_xy = sps[1][i] + sps[1][j]
                     t_yy = sps[2][i] + sps[2][j]
-                    a_x += mj * f * (t_xx * dx + t_xy * dy)
-                    a_y += mj * f * (t_xy * dx + t_yy * dy)
-                if grad is not None:  # velocity gradient for the next SPS stress
-                    vf = vol[j] * f
-                    g_xx -= du * vf * dx
-                    g_xy -= du * vf * dy
-                    g_yx -= dv * vf * dx
-                    g_yy -= dv * vf * dy
-                if kind[j] == FLUID:
+                    f_x += f * (t_xx * dx + t_xy * dy)
+                    f_y += f * (t_xy * dx + t_yy * dy)
+                if fluid_i and fluid_j:
+                    a_x += mj * f_x
+                    a_y += mj * f_y
+                    ax[j] -= mi * f_x
+                    ay[j] -= mi * f_y
+                    mu_i = max(mu_i, mu_ij)
+                    mu_max[j] = max(mu_max[j], mu_ij)
+                    if grad is not None:  # velocity gradient for the next SPS stress
+                        # from b: -u_ba V_a (x_ba F) = -u_ab V_a (x_ab F)
+                        fdu = f * du
+                        fdv = f * dv
+                        g_xx -= volj * fdu * dx
+                        g_xy -= volj * fdu * dy
+                        g_yx -= volj * fdv * dx
+                        g_yy -= volj * fdv * dy
+                        grad[0][j] -= voli * fdu * dx
+                        grad[1][j] -= voli * fdu * dy
+                        grad[2][j] -= voli * fdv * dx
+                        grad[3][j] -= voli * fdv * dy
                     if xsph_eps is not None:  # Eq. 13
-                        w = xsph_eps * vol[j] * nw * shape_w(q)
-                        xs_x -= w * du
-                        xs_y -= w * dv
+                        w = xsph_eps * nw * shape_w(q)
+                        xs_x -= w * volj * du
+                        xs_y -= w * volj * dv
+                        xvx[j] += w * voli * du
+                        xvy[j] += w * voli * dv
                     if ddiff is not None:
-                        d_rho += ddiff * vol[j] * 2.0 * (rho[j] - rhoi) * (-f * r2) * inv_r2_eta2
-                elif r2 < r0_2:  # Eq. 14, repulsive only
+                        psi = ddiff * 2.0 * (rho[j] - rhoi) * (-f * r2) * inv_r2_eta2
+                        d_rho += volj * psi
+                        drho[j] -= voli * psi
+                    continue
+                # one fluid particle and one solid (wall or paddle): forces on the fluid one
+                # only, with the repulsive wall force of Eq. 14 (repulsive only)
+                rep = 0.0
+                if r2 < r0_2:
                     s4 = r0_2 / r2
                     s4 = s4 * s4
                     rep = D * (s4 * s4 * s4 - s4) / r2
-                    a_x += rep * dx
-                    a_y += rep * dy
-        drho[i] = d_rho
-        if is_fluid:
-            a_x += gx
-            a_y += gy
-            a_over_h[i] = math.sqrt(a_x * a_x + a_y * a_y) / hi
-        else:
-            a_over_h[i] = 0.0
-        mu_max[i] = mu_i
-        if grad is not None:
-            grad[0][i] = g_xx
-            grad[1][i] = g_xy
-            grad[2][i] = g_yx
-            grad[3][i] = g_yy
-        ax[i] = a_x
-        ay[i] = a_y
-        xvx[i] = xs_x
-        xvy[i] = xs_y
+                if fluid_i:
+                    a_x += mj * f_x + rep * dx
+                    a_y += mj * f_y + rep * dy
+                    mu_i = max(mu_i, mu_ij)
+                    if grad is not None:
+                        g_xx -= volj * f * du * dx
+                        g_xy -= volj * f * du * dy
+                        g_yx -= volj * f * dv * dx
+                        g_yy -= volj * f * dv * dy
+                else:
+                    ax[j] -= mi * f_x + rep * dx
+                    ay[j] -= mi * f_y + rep * dy
+                    mu_max[j] = max(mu_max[j], mu_ij)
+                    if grad is not None:
+                        grad[0][j] -= voli * f * du * dx
+                        grad[1][j] -= voli * f * du * dy
+                        grad[2][j] -= voli * f * dv * dx
+                        grad[3][j] -= voli * f * dv * dy
+        drho[i] += d_rho
+        if fluid_i:
+            ax[i] += a_x
+            ay[i] += a_y
+            xvx[i] += xs_x
+            xvy[i] += xs_y
+            mu_max[i] = max(mu_max[i], mu_i)
+            if grad is not None:
+                grad[0][i] += g_xx
+                grad[1][i] += g_xy
+                grad[2][i] += g_yx
+                grad[3][i] += g_yy
 
 
 def allocate_rates(n):

@@ -15,17 +15,19 @@ RHO0 = 1000.0
 
 
 def evaluate(x, y, vx, vy, rho=None, kind=None, pterm=None, h=None, nu=None, art=None,
-             xsph=None, ddiff=None, sps=None, r0=DX, D=0.0, gravity=(0.0, 0.0), const_h=True):
+             xsph=None, ddiff=None, sps=None, r0=DX, D=0.0, gravity=(0.0, 0.0), const_h=True,
+             reach=1, mass=None):
     n = len(x)
     rho = np.full(n, RHO0) if rho is None else np.asarray(rho, float)
     kind = np.zeros(n, np.int64) if kind is None else np.asarray(kind, np.int64)
     pterm = np.zeros(n) if pterm is None else np.asarray(pterm, float)
     h = np.full(n, H) if h is None else np.asarray(h, float)
-    mass = np.full(n, RHO0 * DX * DX)
+    mass = np.full(n, RHO0 * DX * DX) if mass is None else np.asarray(mass, float)
     vol = mass / rho
     x, y, vx, vy = (np.ascontiguousarray(a, float) for a in (x, y, vx, vy))
     pad = 3 * h.max()
-    grid = CellGrid((x.min() - pad, x.max() + pad, y.min() - pad, y.max() + pad), 2 * h.max(), n)
+    grid = CellGrid((x.min() - pad, x.max() + pad, y.min() - pad, y.max() + pad), 2 * h.max(), n,
+                    reach=reach)
     grid.build(x, y)
     r = allocate_rates(n)
     h_const = float(h[0]) if np.all(h == h[0]) and const_h else None
@@ -205,6 +207,125 @@ def test_variable_h_path_matches_the_constant_h_path():
     b = evaluate(x, y, vx, vy, const_h=False, **opts)
     for key in ("drho", "ax", "ay", "xvx", "xvy", "mu_max"):
         np.testing.assert_allclose(a[key], b[key], rtol=1e-9, atol=1e-12)
+
+
+def reference_rates(x, y, vx, vy, rho, kind, pterm, h, mass, nu, art, xsph, ddiff, sps_stress_,
+                    r0, D):
+    """The sums of the rates module's docstring, pair by pair over all N^2 pairs (numpy): the
+    definition the half-stencil loop must reproduce."""
+    from sphwave_cli.sph.kernels import SIGMA_2D
+    dx, dy = x[:, None] - x[None, :], y[:, None] - y[None, :]
+    r2 = dx * dx + dy * dy
+    hij = 0.5 * (h[:, None] + h[None, :])
+    q = np.sqrt(r2) / hij
+    fluid = kind == 0
+    near = (q < 2.0) & ~np.eye(len(x), dtype=bool) & (fluid[:, None] | fluid[None, :])
+    qs = np.where(near, q, 1.0)
+    shape_f = np.where(qs < 1.0, -3.0 + 2.25 * qs, -0.75 * (2.0 - qs) ** 2 / qs)
+    shape_w = np.where(qs < 1.0, 1 - 1.5 * qs ** 2 + 0.75 * qs ** 3, 0.25 * (2 - qs) ** 3)
+    f = np.where(near, SIGMA_2D / hij ** 4 * shape_f, 0.0)
+    w = np.where(near, SIGMA_2D / hij ** 2 * shape_w, 0.0)
+    du, dv = vx[:, None] - vx[None, :], vy[:, None] - vy[None, :]
+    udx = du * dx + dv * dy
+    mj, volj, rhoj = mass[None, :], (mass / rho)[None, :], rho[None, :]
+    inv = 1.0 / (r2 + 0.01 * hij ** 2)
+    drho = (mj * udx * f).sum(1)
+    coef = -mj * (pterm[:, None] + pterm[None, :]) * f
+    coef += mj * 16 * nu / (rho[:, None] + rhoj) * udx * inv * f
+    alpha, c = art
+    coef += np.where(udx < 0, mj * alpha * c * hij * udx * inv / (0.5 * (rho[:, None] + rhoj)) * f, 0)
+    sxx, sxy, syy = (a[:, None] + a[None, :] for a in sps_stress_)
+    ax = (coef * dx + mj * f * (sxx * dx + sxy * dy)).sum(1)
+    ay = (coef * dy + mj * f * (sxy * dx + syy * dy)).sum(1)
+    ff = fluid[:, None] & fluid[None, :]
+    xvx = -(xsph * volj * w * du * ff).sum(1)
+    xvy = -(xsph * volj * w * dv * ff).sum(1)
+    drho += (ddiff * volj * 2 * (rhoj - rho[:, None]) * (-f * r2) * inv * ff).sum(1)
+    wall = near & fluid[:, None] & ~fluid[None, :] & (r2 < r0 * r0)
+    s4 = np.where(wall, r0 * r0 / np.where(wall, r2, 1.0), 0.0) ** 2
+    rep = np.where(wall, D * (s4 ** 3 - s4) / np.where(wall, r2, 1.0), 0.0)
+    ax, ay = ax + (rep * dx).sum(1), ay + (rep * dy).sum(1)
+    grad = [-(volj * du * f * dx).sum(1), -(volj * du * f * dy).sum(1),
+            -(volj * dv * f * dx).sum(1), -(volj * dv * f * dy).sum(1)]
+    mu = (hij * np.abs(udx) * inv * near).max(1)
+    out = dict(drho=drho, ax=ax, ay=ay, xvx=xvx, xvy=xvy, mu_max=mu)
+    out.update({f"grad{k}": g for k, g in enumerate(grad)})
+    for key in out:
+        if key != "drho":
+            out[key] = np.where(fluid, out[key], 0.0)
+    return out
+
+
+@pytest.fixture(scope="module")
+def mixed_cloud():
+    """Fluid over a wall strip, with a few 'paddle' particles of their own h; jittered, moving,
+    compressed: every branch of the pair loop."""
+    rng = np.random.default_rng(11)
+    x, y = lattice(16, 18, DX)
+    x, y = x + rng.normal(0, 0.15 * DX, x.size), y + rng.normal(0, 0.15 * DX, y.size)
+    kind = np.where(y < 3 * DX, 1, 0).astype(np.int64)
+    kind[(x < 2 * DX) & (y >= 3 * DX)] = 2
+    h = np.where(kind == 2, 0.3 * DX, H)
+    vx, vy = rng.normal(0, 0.5, x.size), rng.normal(0, 0.5, x.size)
+    rho = RHO0 * (1 + rng.normal(0, 0.01, x.size))
+    mass = RHO0 * DX * DX * (1 + rng.uniform(-0.1, 0.1, x.size))
+    pterm = 1e5 * ((rho / RHO0) ** 7 - 1) / rho ** 2
+    stress = tuple(np.where(kind == 0, rng.normal(0, 1e-3, x.size), 0.0) for _ in range(3))
+    opts = dict(rho=rho, kind=kind, pterm=pterm, h=h, mass=mass, nu=1e-3, art=(0.1, 50.0),
+                xsph=0.03, ddiff=0.1 * H * 50.0, r0=0.9 * DX, D=5.0)
+    return x, y, vx, vy, stress, opts
+
+
+def _rates_with_stress(x, y, vx, vy, stress, opts, reach):
+    """One evaluation with a given SPS stress (and the velocity gradient it accumulates)."""
+    n = len(x)
+    o = dict(opts)
+    rho, kind, pterm, h, mass = (np.asarray(o.pop(k), float) for k in ("rho", "kind", "pterm", "h", "mass"))
+    kind = kind.astype(np.int64)
+    pad = 3 * h.max()
+    grid = CellGrid((x.min() - pad, x.max() + pad, y.min() - pad, y.max() + pad), 2 * h.max(), n,
+                    reach=reach)
+    grid.build(x, y)
+    r = allocate_rates(n)
+    grad = tuple(np.zeros(n) for _ in range(4))
+    compute_rates(x, y, vx, vy, rho, mass / rho, mass, h, kind, pterm, grid.cell, grid.start,
+                  grid.index, grid.ncx, grid.ncy, grid.reach, None, o["r0"], o["D"], 0.0, 0.0,
+                  o["nu"], o["art"], o["xsph"], o["ddiff"], tuple(a.copy() for a in stress), grad,
+                  r["drho"], r["ax"], r["ay"], r["xvx"], r["xvy"], r["a_over_h"], r["mu_max"])
+    r.update({f"grad{k}": g for k, g in enumerate(grad)})
+    return r
+
+
+@pytest.mark.parametrize("reach", [1, 2, 3])
+def test_half_stencil_loop_matches_the_all_pairs_sums(mixed_cloud, reach):
+    """Each pair visited once and given to both particles (striped rows, any cell reach) gives
+    the sums of the definition over every pair, for every term and every kind of pair."""
+    x, y, vx, vy, stress, opts = mixed_cloud
+    got = _rates_with_stress(x, y, vx, vy, stress, opts, reach)
+    ref = reference_rates(x, y, vx, vy, opts["rho"], opts["kind"], opts["pterm"], opts["h"],
+                          opts["mass"], opts["nu"], opts["art"], opts["xsph"], opts["ddiff"],
+                          stress, opts["r0"], opts["D"])
+    fluid = opts["kind"] == 0
+    for key, want in ref.items():
+        have = np.where(fluid, got[key], 0.0) if key != "drho" else got[key]
+        np.testing.assert_allclose(have, want, rtol=1e-9, atol=1e-12 * np.abs(want).max(), err_msg=key)
+    assert np.all(got["ax"][~fluid] == 0.0) and np.all(got["xvx"][~fluid] == 0.0)
+
+
+def test_pair_loop_result_does_not_depend_on_the_thread_count(mixed_cloud):
+    """Same sums in the same order for every particle whatever the threads: bit for bit."""
+    import numba
+    x, y, vx, vy, stress, opts = mixed_cloud
+    before = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = _rates_with_stress(x, y, vx, vy, stress, opts, 2)
+        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+        many = _rates_with_stress(x, y, vx, vy, stress, opts, 2)
+    finally:
+        numba.set_num_threads(before)
+    for key in ("drho", "ax", "ay", "xvx", "xvy", "mu_max", "grad0", "grad3"):
+        assert np.array_equal(one[key], many[key]), key
 
 
 class TestTimeStep:
