@@ -4,7 +4,7 @@ resolutions, with the errors of each run, the observed orders of convergence and
 
     python scripts/bench_accuracy.py                # dx = a/20, a/40, a/60, a/100 (~10 min here)
     python scripts/bench_accuracy.py --quick        # dx = a/10, a/20, a/30 (about a minute)
-    python scripts/bench_accuracy.py --options      # also SPS off, XSPH off, c = 63 on a/20, a/40
+    python scripts/bench_accuracy.py --options      # also SPS off, XSPH off, c = 63, delta-SPH on a/20-a/60
 
 Kernels are compiled by a short warm-up run before anything is timed. Writes
 ``bench/accuracy.csv``, ``bench/accuracy.md`` (the table, the orders, the command and the
@@ -131,7 +131,7 @@ def main(argv=None):
     rows = []
     for n in ladder:
         row = dam_break(n, args.threads)
-        row.update(still_water(min(n, 40), args.threads))  # the still tank: 1 m deep, dx <= H/40
+        row.update(still_water(n, args.threads))  # the still tank: 1 m deep, same dx
         row["variant"] = "paper"
         rows.append(row)
         print(f"a/{n}: {row['particles']} particles, {row['wall_s']:.0f} s, front RMS "
@@ -143,12 +143,15 @@ def main(argv=None):
         t, _, h = row["curve"]
         row["height_rms_vs_finest"] = (curve_error(t, h, finest[0], finest[2], FRONT_T_STAR_MAX)[0]
                                        if row is not rows[-1] else math.nan)
+        row["front_rms_vs_finest"] = (curve_error(t, row["curve"][1], finest[0], finest[1],
+                                                  FRONT_T_STAR_MAX)[0]
+                                      if row is not rows[-1] else math.nan)
     variants = []
     if args.options:
         for label, extra in (("SPS off", ["physics.sps=false"]), ("XSPH off", ["physics.xsph_eps=0"]),
                              ("c = 63 m/s", ["fluid.c=63"]), ("delta-SPH 0.1", ["physics.density_diffusion=0.1"])):
             warm_up(args.threads, extra)
-            for n in ladder[:2]:
+            for n in ladder[:3]:
                 row = dam_break(n, args.threads, extra)
                 row["variant"] = label
                 variants.append(row)
@@ -158,12 +161,13 @@ def main(argv=None):
     dx = [r["dx"] for r in rows]
     orders = {"front RMS (raw)": convergence_order(dx, [r["front_rms"] for r in rows]),
               "front RMS (shifted)": convergence_order(dx, [r["front_rms_shifted"] for r in rows]),
+              "front vs finest run": convergence_order(dx[:-1], [r["front_rms_vs_finest"] for r in rows[:-1]]),
               "H* vs finest run": convergence_order(dx[:-1], [r["height_rms_vs_finest"] for r in rows[:-1]]),
-              "hydrostatic pressure": convergence_order([1.0 / min(r["n_per_a"], 40) for r in rows],
-                                                        [r["hydrostatic_error_pct"] for r in rows])}
+              "hydrostatic pressure": convergence_order(dx, [r["hydrostatic_error_pct"] for r in rows]),
+              "still-water spurious speed": convergence_order(dx, [r["spurious_speed_max"] for r in rows])}
     columns = ["variant", "n_per_a", "dx", "particles", "steps", "wall_s", "particle_steps_per_s",
                "front_rms", "front_max", "front_rms_shifted", "front_shift_t_star",
-               "height_rms_vs_finest", "max_density_dev_pct", "energy_lost_pct", "mass_error",
+               "front_rms_vs_finest", "height_rms_vs_finest", "max_density_dev_pct", "energy_lost_pct", "mass_error",
                "hydrostatic_error_pct", "spurious_speed_max", "spurious_speed_mean"]
     with open(out / "accuracy.csv", "w", newline="") as f:
         w = csv.writer(f)
@@ -184,13 +188,13 @@ def write_markdown(path, rows, variants, orders, argv, seconds):
              f"Command: `{cmd.strip()}` ({seconds / 60:.0f} min). Machine: {m['cpu']}, "
              f"{m['cores']} cores, Python {m['python']}, numba {m['numba']}. "
              f"Runs to t = {END_TIME} s (t* = {END_TIME * math.sqrt(2 * G):.2f}), 2 threads.", "",
-             "| dx | particles | steps | wall s | M p-steps/s | front RMS | front max | front RMS, shifted (t* shift) | H* RMS vs finest | max density dev % | energy lost % | hydrostatic err % | spurious u_max/sqrt(gH) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| dx | particles | steps | wall s | M p-steps/s | front RMS | front max | front RMS, shifted (t* shift) | front RMS vs finest | H* RMS vs finest | max density dev % | energy lost % | hydrostatic err % | spurious u_max/sqrt(gH) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| a/{r['n_per_a']} | {r['particles']} | {r['steps']} | {r['wall_s']:.1f} | "
                      f"{r['particle_steps_per_s'] / 1e6:.2f} | {r['front_rms']:.3f} | {r['front_max']:.3f} | "
                      f"{r['front_rms_shifted']:.3f} ({r['front_shift_t_star']:.2f}) | "
-                     f"{r['height_rms_vs_finest']:.3f} | {r['max_density_dev_pct']:.2f} | "
+                     f"{r['front_rms_vs_finest']:.3f} | {r['height_rms_vs_finest']:.3f} | {r['max_density_dev_pct']:.2f} | "
                      f"{r['energy_lost_pct']:.2f} | {r['hydrostatic_error_pct']:.2f} | "
                      f"{r['spurious_speed_max']:.3f} |")
     lines += ["", "Observed orders of convergence (slope of log error on log dx):", ""]
@@ -199,13 +203,16 @@ def write_markdown(path, rows, variants, orders, argv, seconds):
         lines += ["", "## Physics options on the coarse ladder", "",
                   "| variant | dx | wall s | front RMS | front RMS shifted | max density dev % | energy lost % |",
                   "|---|---|---|---|---|---|---|"]
-        for r in rows[:2] + variants:
+        for r in rows[:3] + variants:
             lines.append(f"| {r['variant']} | a/{r['n_per_a']} | {r['wall_s']:.1f} | {r['front_rms']:.3f} | "
                          f"{r['front_rms_shifted']:.3f} | {r['max_density_dev_pct']:.2f} | {r['energy_lost_pct']:.2f} |")
     lines += ["", "Front errors are in X* = x/a against the Koshizuka & Oka (1996) points "
               "(digitisations dsph and spj, t* <= 3.2); mass is exact by construction (fixed "
               "particle masses, no particle lost: mass_error in the CSV). The hydrostatic tank "
-              "is 1 m deep, dx = min(a/n, H/40), 1 s.", ""]
+              "is 1 m deep at the same dx, run for 1 s; pressure at 0.9 m depth averaged over the last "
+              "0.5 s. 'vs finest' errors compare with the finest run of the ladder: the "
+              "self-convergence of the discretisation, apart from the model's difference from "
+              "the experiment.", ""]
     path.write_text("\n".join(lines))
 
 
@@ -222,6 +229,9 @@ def plot(out, rows):
     h = [(r["wall_s"], r["height_rms_vs_finest"]) for r in rows if np.isfinite(r["height_rms_vs_finest"])]
     if h:
         ax.loglog(*zip(*h), "^-", label="H* RMS vs finest run")
+    fr = [(r["wall_s"], r["front_rms_vs_finest"]) for r in rows if np.isfinite(r["front_rms_vs_finest"])]
+    if fr:
+        ax.loglog(*zip(*fr), "v--", label="front RMS vs finest run")
     for r in rows:
         ax.annotate(f"a/{r['n_per_a']}", (r["wall_s"], r["front_rms"]), textcoords="offset points",
                     xytext=(4, 4), fontsize=8)

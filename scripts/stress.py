@@ -1,7 +1,7 @@
 #!/usr/bin/env python
 """Stability suite: hard scenes, each run to its end or until the guard stops it.
 
-    python scripts/stress.py            # the full matrix (about 30-40 min on 2 cores)
+    python scripts/stress.py            # the full matrix (about 40 min on one core)
     python scripts/stress.py --quick    # shorter end times (a few minutes)
     python scripts/stress.py --only still,gap
 
@@ -90,8 +90,8 @@ def scenes(quick):
         ("c_high", "c = 30 sqrt(gH) = 133 m/s", DAM, ["fluid.c=133"], short, 2 * SQRT_GH_DAM),
     ]
     for n in (10, 25, 50, 100):
-        end = short if n <= 50 else 0.25
-        out.append((f"dx_a{n}", f"dx = a/{n}", DAM, [f"particles.dx={1.0 / n!r}"], end, 2 * SQRT_GH_DAM))
+        out.append((f"dx_a{n}", f"dx = a/{n}", DAM, [f"particles.dx={1.0 / n!r}"], short,
+                    2 * SQRT_GH_DAM))
     for hf in (1.0, 1.5, 2.0):
         out.append((f"h{hf}", f"h = {hf} dx", DAM, [f"particles.h_factor={hf}"], short, 2 * SQRT_GH_DAM))
     for eps in (0.0, 0.5):
@@ -107,6 +107,17 @@ def scenes(quick):
          ["particles.jitter=0.2", "particles.seed=7"], short, 2 * SQRT_GH_DAM),
         ("jitter_still", "still water jittered 0.2 dx", STILL,
          ["particles.jitter=0.2", "particles.seed=7"], short, math.sqrt(G * 1.0)),
+    ]
+    # what the optional delta-SPH density diffusion (off by default, as in the paper) buys on
+    # the scenes where the paper's model is noisiest
+    delta = ["physics.density_diffusion=0.1"]
+    out += [
+        ("dam5s_delta", "dam5s + delta-SPH 0.1", DAM, delta, 1.5 if quick else 5.0, 2 * SQRT_GH_DAM),
+        ("c_low_delta", "c_low + delta-SPH 0.1", DAM, ["fluid.c=22.1"] + delta, short,
+         2 * SQRT_GH_DAM),
+        ("gap_delta", "gap + delta-SPH 0.1", DAM.read_text() + GAP, delta, short, 2 * SQRT_GH_DAM),
+        ("still_delta", "still + delta-SPH 0.1", STILL, delta, 2.0 if quick else 10.0,
+         math.sqrt(G * 1.0)),
     ]
     return out
 

@@ -113,3 +113,68 @@ def fluid_inside_walls(sim) -> int:
                             open_ends=True)
         bad |= (d < 0.0) & (d > -(w.layers + 1) * dx)
     return int(bad.sum())
+
+
+def surface_profile(x, y, kind, edges):
+    """Per x bin (``edges``): the highest fluid particle, and the highest wall particle (the
+    top of the bed); NaN where a bin has none."""
+    nb = len(edges) - 1
+    top = np.full(nb, np.nan)
+    bed = np.full(nb, np.nan)
+    b = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, nb - 1)
+    fluid, walls = kind == 0, kind == 1
+    np.fmax.at(top, b[fluid], y[fluid])
+    np.fmax.at(bed, b[walls], y[walls])
+    return top, bed
+
+
+def overturned_bins(x, y, kind, edges, dx, still_level):
+    """Bins where a wave overturns: air under fluid, a vertical gap of more than 3 dx between
+    fluid particles above half the still depth, with fluid above the still level (a jet thrown
+    ahead of the crest, or the tube of a plunging breaker). Returns the bin indices."""
+    fluid = kind == 0
+    b = np.searchsorted(edges, x[fluid], side="right") - 1
+    ys = y[fluid]
+    keep = (b >= 0) & (b < len(edges) - 1) & (ys > 0.5 * still_level)
+    b, ys = b[keep], ys[keep]
+    order = np.lexsort((ys, b))
+    b, ys = b[order], ys[order]
+    out = []
+    for lo, hi in zip(*_runs(b)):
+        col = ys[lo:hi]
+        if len(col) >= 2 and col[-1] > still_level and np.diff(col).max() > 3.0 * dx:
+            out.append(int(b[lo]))
+    return out
+
+
+def _runs(sorted_ids):
+    """Start and end indices of the runs of equal values in a sorted array."""
+    if len(sorted_ids) == 0:
+        return np.array([], int), np.array([], int)
+    cut = np.flatnonzero(np.diff(sorted_ids)) + 1
+    return np.concatenate([[0], cut]), np.concatenate([cut, [len(sorted_ids)]])
+
+
+def breaking_crests(x, y, vx, kind, edges, dx, still_level, g=9.81):
+    """Crests that break by the kinematic criterion: the fastest fluid particle within 2 dx of
+    a crest top moves forward at least as fast as a crest can travel in that depth,
+    u >= C = sqrt(g (d + eta)) (d still depth from the bed under the bin, eta crest elevation).
+    Crests are local maxima of the surface over +-5 bins above the still level by dx/4.
+    Returns (bin, u / C, still depth, eta) for each breaking crest."""
+    top, bed = surface_profile(x, y, kind, edges)
+    eta = top - still_level
+    # the top wall particle lies dx/2 below the wall line; no wall particle: the bed is y = 0
+    depth = still_level - np.where(np.isnan(bed), 0.0, bed + 0.5 * dx)
+    fluid = kind == 0
+    b = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, len(top) - 1)
+    out = []
+    for k in range(1, len(top) - 1):
+        window = eta[max(k - 5, 0):k + 6]
+        if np.isnan(eta[k]) or eta[k] <= 0.25 * dx or eta[k] < np.nanmax(window):
+            continue
+        near = fluid & (np.abs(b - k) <= 1) & (y > top[k] - 2.0 * dx)
+        c = math.sqrt(g * max(depth[k] + eta[k], dx))
+        ratio = float(vx[near].max()) / c
+        if ratio >= 1.0:
+            out.append((k, ratio, float(depth[k]), float(eta[k])))
+    return out

@@ -96,3 +96,56 @@ def test_jitter_moves_fluid_reproducibly():
     assert 0 < shift.max() <= 0.2 * 0.025 + 1e-12
     np.testing.assert_array_equal(a.x, b.x)
     np.testing.assert_array_equal(a.x[~fluid], base.x[~fluid])  # walls stay on the lattice
+
+
+class TestBreaking:
+    """The breaking criteria of scripts/wave_breaking.py on synthetic particle sets."""
+
+    DX = 0.02
+    STILL = 0.5
+
+    def water(self, surface, x_max=2.0):
+        """A lattice of fluid under y = surface(x), over a one-layer floor at y = -dx/2."""
+        dx = self.DX
+        xs = np.arange(dx / 2, x_max, dx)
+        pts = [(x, y) for x in xs for y in np.arange(dx / 2, surface(x), dx)]
+        floor = [(x, -dx / 2) for x in xs]
+        x = np.array([p[0] for p in pts + floor])
+        y = np.array([p[1] for p in pts + floor])
+        kind = np.array([0] * len(pts) + [1] * len(floor))
+        edges = np.arange(0.0, x_max + 2 * dx, 2 * dx)
+        return x, y, kind, edges
+
+    def test_flat_still_water_has_no_breaking(self):
+        from sphwave_cli.analysis import breaking_crests, overturned_bins, surface_profile
+        x, y, kind, edges = self.water(lambda x: self.STILL)
+        top, bed = surface_profile(x, y, kind, edges)
+        assert np.nanmax(np.abs(top - self.STILL)) < self.DX
+        assert np.nanmax(bed) == pytest.approx(-self.DX / 2)
+        assert overturned_bins(x, y, kind, edges, self.DX, self.STILL) == []
+        assert breaking_crests(x, y, 0 * x, kind, edges, self.DX, self.STILL) == []
+
+    def test_crest_faster_than_sqrt_g_depth_breaks(self):
+        from sphwave_cli.analysis import breaking_crests
+        crest = lambda x: self.STILL + 0.1 * math.exp(-((x - 1.0) / 0.15) ** 2)
+        x, y, kind, edges = self.water(crest)
+        c = math.sqrt(9.81 * (self.STILL + 0.1))
+        slow = breaking_crests(x, y, np.full(x.size, 0.8 * c), kind, edges, self.DX, self.STILL)
+        assert slow == []
+        fast = breaking_crests(x, y, np.full(x.size, 1.2 * c), kind, edges, self.DX, self.STILL)
+        assert len(fast) >= 1
+        k, ratio, depth, eta = fast[0]
+        assert abs(0.5 * (edges[k] + edges[k + 1]) - 1.0) < 0.1
+        assert ratio == pytest.approx(1.2, rel=0.05)
+        assert depth == pytest.approx(self.STILL, abs=1e-9)
+
+    def test_a_jet_over_air_is_overturning(self):
+        from sphwave_cli.analysis import overturned_bins
+        x, y, kind, edges = self.water(lambda x: self.STILL)
+        # a blob of fluid 0.15 m above the surface at x = 1.0-1.1 m (a plunging jet)
+        jx, jy = np.meshgrid(np.arange(1.0, 1.1, self.DX), np.arange(0.65, 0.7, self.DX))
+        x, y = np.concatenate([x, jx.ravel()]), np.concatenate([y, jy.ravel()])
+        kind = np.concatenate([kind, np.zeros(jx.size, int)])
+        bins = overturned_bins(x, y, kind, edges, self.DX, self.STILL)
+        centres = 0.5 * (edges[np.array(bins)] + edges[np.array(bins) + 1])
+        assert len(bins) >= 2 and np.all((centres > 0.98) & (centres < 1.12))

@@ -1,0 +1,170 @@
+#!/usr/bin/env python
+"""Where do the waves break? Reads the particle snapshots of a wave-flume run and reports, for
+each snapshot, the crests that break, by two signs:
+
+* kinematic: the fastest fluid particle at the crest moves forward faster than the crest
+  itself could travel in that depth, u_crest >= C = sqrt(g (d + eta)) (the usual breaking
+  criterion of wave kinematics; the crest speed of a solitary wave is this C);
+* overturning: in a column of the flume there is air under fluid, a gap of more than 3 dx in
+  the fluid below the surface (a jet thrown ahead of the crest, or the tube of a plunger).
+
+It also measures the wave-height envelope H(x) = max eta - min eta over the run, and writes a
+PNG: the envelope and the bed along the flume, with the breaking points marked.
+
+    python scripts/wave_breaking.py out/irregular_wave
+    python scripts/wave_breaking.py out/irregular_wave --from-time 5 --png bench/breaking.png
+
+The surface is taken from particles (the highest fluid particle in bins of 2 dx), which is what
+a breaking criterion needs (the gauges' fluid-fraction search smooths a jet away). The criteria
+are ``sphwave_cli.analysis.breaking_crests`` and ``overturned_bins`` (unit-tested).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from sphwave_cli.analysis import breaking_crests, overturned_bins, surface_profile  # noqa: E402
+from sphwave_cli.output.vtu import read_pvd  # noqa: E402
+
+G = 9.81
+
+
+def load_snapshot(path: Path):
+    import meshio
+
+    m = meshio.read(path)
+    kind = m.point_data["kind"]
+    v = m.point_data["velocity"]
+    return m.points[:, 0], m.points[:, 1], v[:, 0], v[:, 1], kind
+
+
+def analyse(run: Path, from_time: float):
+    resolved = tomllib.loads((run / "case.resolved.toml").read_text())
+    dx = float(resolved["particles"]["dx"])
+    blocks = resolved["geometry"]["blocks"]
+    still = max(b["y0"] + b["height"] for b in blocks)
+    pvd = next(run.glob("*.pvd"))
+    entries = [(t, run / f) for t, f in read_pvd(pvd) if t >= from_time]
+    if not entries:
+        raise SystemExit(f"{run}: no snapshots after t = {from_time}")
+    x, y, vx, vy, kind = load_snapshot(entries[0][1])
+    xmin, xmax = float(x[kind == 0].min()), float(x[kind == 0].max())
+    edges = np.arange(xmin, xmax + 2 * dx, 2 * dx)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    eta_max = np.full(len(centres), -np.inf)
+    eta_min = np.full(len(centres), np.inf)
+    bed_top = np.full(len(centres), np.nan)
+    events = []
+    for t, path in entries:
+        x, y, vx, vy, kind = load_snapshot(path)
+        top, bed = surface_profile(x, y, kind, edges)
+        bed_top = np.where(np.isnan(bed_top), bed, bed_top)
+        eta = top - still
+        wet = ~np.isnan(top)
+        eta_max[wet] = np.maximum(eta_max[wet], eta[wet])
+        eta_min[wet] = np.minimum(eta_min[wet], eta[wet])
+        for k, ratio, depth, eta_k in breaking_crests(x, y, vx, kind, edges, dx, still, G):
+            events.append((t, float(centres[k]), "u >= C", ratio, depth, eta_k))
+        depth = still - np.where(np.isnan(bed), 0.0, bed + 0.5 * dx)
+        for k in overturned_bins(x, y, kind, edges, dx, still):
+            events.append((t, float(centres[k]), "overturning", np.nan, float(depth[k]), float(eta[k])))
+    return dict(dx=dx, still=still, centres=centres, eta_max=eta_max, eta_min=eta_min,
+                bed=np.where(np.isnan(bed_top), 0.0, bed_top + 0.5 * dx), events=events,
+                times=(entries[0][0], entries[-1][0]))
+
+
+def report(a) -> str:
+    ev = a["events"]
+    lines = [f"snapshots from t = {a['times'][0]:.2f} to {a['times'][1]:.2f} s, still water at "
+             f"y = {a['still']:.3f} m, dx = {a['dx']:g} m"]
+    H = a["eta_max"] - a["eta_min"]
+    ok = np.isfinite(H)
+    k = int(np.nanargmax(np.where(ok, H, np.nan)))
+    lines.append(f"largest wave height H = max eta - min eta: {H[k]:.3f} m at x = {a['centres'][k]:.2f} m "
+                 f"(still depth there {a['still'] - a['bed'][k]:.3f} m)")
+    if not ev:
+        lines.append("no breaking crest found (u_crest < C everywhere, no overturning)")
+        return "\n".join(lines)
+    for label in ("u >= C", "overturning"):
+        e = [r for r in ev if r[2] == label]
+        if not e:
+            lines.append(f"{label}: none")
+            continue
+        xs = np.array([r[1] for r in e])
+        first = min(e, key=lambda r: r[0])
+        lines.append(f"{label}: {len(e)} crest-snapshots, x = {xs.min():.2f}..{xs.max():.2f} m "
+                     f"(median {np.median(xs):.2f}); first at t = {first[0]:.2f} s, x = {first[1]:.2f} m, "
+                     f"still depth {first[4]:.3f} m, crest eta {first[5]:.3f} m")
+    # breaking events grouped in time (one per breaking wave, roughly)
+    ts = sorted({round(r[0], 6) for r in ev})
+    groups, cur = [], [ts[0]]
+    for t in ts[1:]:
+        if t - cur[-1] > 0.55:
+            groups.append(cur)
+            cur = [t]
+        else:
+            cur.append(t)
+    groups.append(cur)
+    lines.append(f"breaking episodes (snapshots with a breaking crest, gaps > 0.55 s split them): {len(groups)}")
+    for g in groups:
+        e = [r for r in ev if g[0] - 1e-9 <= r[0] <= g[-1] + 1e-9]
+        xs = [r[1] for r in e]
+        lines.append(f"  t = {g[0]:.2f}-{g[-1]:.2f} s: x = {min(xs):.2f}-{max(xs):.2f} m, "
+                     f"still depth {min(r[4] for r in e):.3f}-{max(r[4] for r in e):.3f} m "
+                     f"({', '.join(sorted({r[2] for r in e}))})")
+    return "\n".join(lines)
+
+
+def plot(a, png: Path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(10, 3.6))
+    c = a["centres"]
+    ax.fill_between(c, a["still"] + a["eta_min"], a["still"] + a["eta_max"], color="tab:blue",
+                    alpha=0.3, label="surface envelope (min..max eta)")
+    ax.plot(c, a["bed"], color="0.3", label="bed")
+    ax.axhline(a["still"], color="tab:blue", lw=0.8, ls="--", label="still water")
+    for label, marker in (("u >= C", "v"), ("overturning", "x")):
+        e = [r for r in a["events"] if r[2] == label]
+        if e:
+            ax.plot([r[1] for r in e], [a["still"] + r[5] for r in e], marker, ls="none",
+                    color="tab:red", ms=5, label=f"breaking: {label}")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title("Wave-height envelope and breaking crests")
+    fig.tight_layout()
+    png.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(png, dpi=120)
+    plt.close(fig)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("run", type=Path, help="output folder of a wave-flume run")
+    ap.add_argument("--from-time", type=float, default=0.0, help="skip snapshots before this")
+    ap.add_argument("--png", type=Path, help="plot (default RUN/breaking.png)")
+    args = ap.parse_args(argv)
+    if not (args.run / "case.resolved.toml").exists():
+        raise SystemExit(f"{args.run}: not a sphwave output folder (no case.resolved.toml)")
+    a = analyse(args.run, args.from_time)
+    text = report(a)
+    print(text)
+    png = args.png or args.run / "breaking.png"
+    plot(a, png)
+    (png.with_suffix(".txt")).write_text(text + "\n")
+    print(f"wrote {png} and {png.with_suffix('.txt')}")
+
+
+if __name__ == "__main__":
+    main()
