@@ -111,6 +111,10 @@ class Physics:
     density_diffusion: float = spec(0.0, "delta-SPH density diffusion coefficient (Molteni & "
                                     "Colagrossi 2009), beyond the paper; 0 is off, 0.1 is usual",
                                     "", ge=0.0, le=1.0)
+    tensile_correction: bool = spec(False, "Monaghan (2000) artificial pressure against particle "
+                                    "pairing/clumping, as SPHysics applies with the cubic spline "
+                                    "(eps 0.2 at negative, 0.01 at positive pressure, n = 4); "
+                                    "beyond the paper's equations")
 
 
 @dataclass(frozen=True)

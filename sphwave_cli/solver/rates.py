@@ -25,6 +25,11 @@ grad_a W_ab = F_ab x_ab, h_ab = (h_a + h_b)/2, V_b = m_b / rho_b):
 * repulsive wall force, Eq. 14, read as in Monaghan (1994): only for x_ab < r0, where it pushes
   fluid away (the printed condition r0/x_ab <= 1 would pull fluid onto the wall):
   :math:`D [(r_0/x_{ab})^{12} - (r_0/x_{ab})^4]\, \mathbf x_{ab}/x_{ab}^2`;
+* tensile correction (option, Monaghan 2000): the pressure term gains
+  :math:`-\sum_b m_b (R_a + R_b) f_{ab}^n \nabla_a W_{ab}`, :math:`f_{ab} = W(x_{ab})/W(\Delta p)`,
+  n = 4, :math:`R_a = \epsilon |P_a|/\rho_a^2` (``pressure_terms``): a short-range repulsion
+  that stops the cubic spline's pairing (particles closing up below ~2/3 h feel less
+  pressure force) and clumping at negative pressure;
 * XSPH, Eq. 13 (fluid neighbours): :math:`-\epsilon \sum_b V_b\, \mathbf u_{ab} W_{ab}`;
 * delta-SPH density diffusion (option, Molteni & Colagrossi 2009, fluid pairs):
   :math:`\delta h c \sum_b V_b\, 2(\rho_b - \rho_a)\frac{-\mathbf x_{ab}\cdot\nabla_a W_{ab}}{x_{ab}^2 + 0.01h^2}`.
@@ -49,15 +54,28 @@ LANES = 16
 KERNEL = dict(cache=True, parallel=True, error_model="numpy", fastmath=True)
 
 
+# Monaghan (2000) artificial pressure R_a = eps |P_a| / rho_a^2: eps at negative pressure
+# (tensile instability) and at positive pressure (pairing), the values SPHysics uses.
+TENSILE_EPS_NEGATIVE = 0.2
+TENSILE_EPS_POSITIVE = 0.01
+TENSILE_N = 4
+
+
 @njit(**KERNEL)
-def pressure_terms(rho, mass, rho0, b, gamma, gamma_int, pressure, pterm, vol):
-    """Per particle: P from the EOS, P / rho^2 (momentum equation) and the volume m / rho."""
+def pressure_terms(rho, mass, rho0, b, gamma, gamma_int, pressure, pterm, vol, tensile):
+    """Per particle: P from the EOS, P / rho^2 (momentum equation) and the volume m / rho;
+    ``tensile``: None, or the array that takes Monaghan's R_a (see ``compute_rates``)."""
     for i in prange(rho.shape[0]):
         p = tait_pressure(rho[i], rho0, b, gamma, gamma_int)
         inv_rho = 1.0 / rho[i]
         pressure[i] = p
         pterm[i] = p * inv_rho * inv_rho
         vol[i] = mass[i] * inv_rho
+        if tensile is not None:
+            if p < 0.0:
+                tensile[i] = -TENSILE_EPS_NEGATIVE * pterm[i]
+            else:
+                tensile[i] = TENSILE_EPS_POSITIVE * pterm[i]
 
 
 @njit(cache=True, inline="always")
@@ -104,12 +122,13 @@ def sps_stress(rho, kind, grad, cs_delta2, ci_delta2, sxx, sxy, syy, nu_turb):
 
 @njit(**KERNEL)
 def compute_rates(x, y, vx, vy, rho, vol, mass, h, kind, pterm, cell, start, index, ncx, ncy, reach,
-                  h_const, r0, D, gx, gy, nu, art, xsph_eps, ddiff, sps, grad,
+                  h_const, r0, D, gx, gy, nu, art, xsph_eps, ddiff, tensile, sps, grad,
                   drho, ax, ay, xvx, xvy, a_over_h, mu_max):
     """All rates of change for every particle, and |a| / h of each fluid particle (Eq. 12).
 
     ``nu``: None or the laminar viscosity; ``art``: None or (alpha, c); ``xsph_eps``: None or
-    eps; ``ddiff``: None or delta * h * c; ``sps``: None or (s_xx, s_xy, s_yy) from
+    eps; ``ddiff``: None or delta * h * c; ``tensile``: None or (R, dp) with R from
+    ``pressure_terms`` and dp the particle spacing; ``sps``: None or (s_xx, s_xy, s_yy) from
     ``sps_stress``; ``grad``: None or the four velocity-gradient arrays, filled here for it;
     ``h_const``: the smoothing length when every particle has the same one (its kernel factors
     are then loop constants), None when they differ (a paddle with its own h).
@@ -144,7 +163,8 @@ def compute_rates(x, y, vx, vy, rho, vol, mass, h, kind, pterm, cell, start, ind
                     _zero_rows(k_own, k_end, index, drho, ax, ay, xvx, xvy, mu_max, grad)
                 _stripe_pairs(k_own, start[row1 * ncx], x, y, vx, vy, rho, vol, mass, h, kind,
                               pterm, cell, start, index, ncx, ncy, reach, h_const, r0, D, nu,
-                              art, xsph_eps, ddiff, sps, grad, drho, ax, ay, xvx, xvy, mu_max)
+                              art, xsph_eps, ddiff, tensile, sps, grad, drho, ax, ay, xvx, xvy,
+                              mu_max)
                 if parity == 1:
                     # both stripes that touch these rows are done
                     _finish_rows(k_own, k_end, index, kind, h, gx, gy, ax, ay, a_over_h)
@@ -185,8 +205,8 @@ def _finish_rows(k0, k1, index, kind, h, gx, gy, ax, ay, a_over_h):
 
 @njit(cache=True, error_model="numpy", fastmath=True)
 def _stripe_pairs(k_first, k_last, x, y, vx, vy, rho, vol, mass, h, kind, pterm, cell, start, index,
-                  ncx, ncy, reach, h_const, r0, D, nu, art, xsph_eps, ddiff, sps, grad,
-                  drho, ax, ay, xvx, xvy, mu_max):
+                  ncx, ncy, reach, h_const, r0, D, nu, art, xsph_eps, ddiff, tensile, sps,
+                  grad, drho, ax, ay, xvx, xvy, mu_max):
     """Every pair whose first particle is index[k_first:k_last] (whole rows of cells): the rest of
     its own cell and the ``reach`` cells to its right, and the 2 reach + 1 cells of each of the
     ``reach`` rows above. Sums for the first particle stay in registers; the second particle's
@@ -198,6 +218,8 @@ def _stripe_pairs(k_first, k_last, x, y, vx, vy, rho, vol, mass, h, kind, pterm,
         c_nf = SIGMA_2D * c_inv_h ** 4
         c_nw = SIGMA_2D * c_inv_h ** 2
         c_cut2 = 4.0 * h_const * h_const
+        if tensile is not None:
+            c_inv_wdp = 1.0 / shape_w(tensile[1] * c_inv_h)
     for k in range(k_first, k_last):
         i = index[k]
         xi, yi, vxi, vyi, rhoi, hi, pi = x[i], y[i], vx[i], vy[i], rho[i], h[i], pterm[i]
@@ -268,6 +290,13 @@ def _stripe_pairs(k_first, k_last, x, y, vx, vy, rho, vol, mass, h, kind, pterm,
                     if u_dot_x < 0.0:
                         mu = hij * u_dot_x * inv_r2_eta2
                         coef += art[0] * art[1] * mu / (0.5 * (rhoi + rho[j])) * f
+                if tensile is not None:
+                    if h_const is not None:
+                        fab = shape_w(q) * c_inv_wdp
+                    else:
+                        fab = shape_w(q) / shape_w(tensile[1] * inv_h)
+                    fab2 = fab * fab
+                    coef -= (tensile[0][i] + tensile[0][j]) * fab2 * fab2 * f
                 f_x = coef * dx
                 f_y = coef * dy
                 if sps is not None:  # Eq. 11

@@ -37,6 +37,7 @@ class Physics:
     art: tuple[float, float] | None
     xsph_eps: float | None
     ddiff: float | None
+    tensile: bool
     sps: tuple[float, float] | None  # ((Cs dx)^2, CI dx^2)
     r0: float
     D: float
@@ -51,6 +52,7 @@ class Physics:
             art=(ph.artificial_alpha, fl.c) if ph.artificial_alpha > 0.0 else None,
             xsph_eps=ph.xsph_eps if ph.xsph_eps > 0.0 else None,
             ddiff=ph.density_diffusion * scene.h_fluid * fl.c if ph.density_diffusion > 0.0 else None,
+            tensile=ph.tensile_correction,
             sps=((ph.sps_cs * dx) ** 2, ph.sps_ci * dx * dx) if ph.sps else None,
             r0=scene.r0, D=scene.D, gravity=(float(fl.gravity[0]), float(fl.gravity[1])))
 
@@ -85,6 +87,7 @@ class Simulation:
         else:  # Verlet: u^{n-1} and rho^{n-1}
             self.vx_prev, self.vy_prev, self.rho_prev = self.vx.copy(), self.vy.copy(), self.rho.copy()
         self.pressure, self.pterm, self.vol = np.empty(n), np.empty(n), np.empty(n)
+        self.tensile_r = np.zeros(n) if self.physics.tensile else None
         self.rates = allocate_rates(n)
         self.sps_arrays = (np.zeros(n), np.zeros(n), np.zeros(n)) if self.physics.sps else None
         self.velocity_gradient = tuple(np.zeros(n) for _ in range(4)) if self.physics.sps else None
@@ -214,13 +217,15 @@ class Simulation:
         g = self.grid
         g.build(x, y)
         rho0, b, gamma, gamma_int = self.eos
-        pressure_terms(rho, self.mass, rho0, b, gamma, gamma_int, self.pressure, self.pterm, self.vol)
+        pressure_terms(rho, self.mass, rho0, b, gamma, gamma_int, self.pressure, self.pterm, self.vol,
+                       self.tensile_r)
         ph = self.physics
         r = self.rates
+        tensile = (self.tensile_r, self.scene.dx) if self.tensile_r is not None else None
         compute_rates(x, y, vx, vy, rho, self.vol, self.mass, self.h, self.kind, self.pterm,
                       g.cell, g.start, g.index, g.ncx, g.ncy, g.reach, self.h_const, ph.r0, ph.D,
                       ph.gravity[0], ph.gravity[1], ph.nu, ph.art, ph.xsph_eps,
-                      ph.ddiff, self.sps_arrays, self.velocity_gradient, r["drho"], r["ax"],
+                      ph.ddiff, tensile, self.sps_arrays, self.velocity_gradient, r["drho"], r["ax"],
                       r["ay"], r["xvx"], r["xvy"], r["a_over_h"], r["mu_max"])
         nu_t = 0.0
         if ph.sps is not None:

@@ -16,7 +16,7 @@ RHO0 = 1000.0
 
 def evaluate(x, y, vx, vy, rho=None, kind=None, pterm=None, h=None, nu=None, art=None,
              xsph=None, ddiff=None, sps=None, r0=DX, D=0.0, gravity=(0.0, 0.0), const_h=True,
-             reach=1, mass=None):
+             reach=1, mass=None, tensile=None):
     n = len(x)
     rho = np.full(n, RHO0) if rho is None else np.asarray(rho, float)
     kind = np.zeros(n, np.int64) if kind is None else np.asarray(kind, np.int64)
@@ -35,7 +35,7 @@ def evaluate(x, y, vx, vy, rho=None, kind=None, pterm=None, h=None, nu=None, art
     def rates(sps_arrays, grad):
         compute_rates(x, y, vx, vy, rho, vol, mass, h, kind, pterm, grid.cell, grid.start,
                       grid.index, grid.ncx, grid.ncy, grid.reach, h_const, r0, D, gravity[0], gravity[1],
-                      nu, art, xsph, ddiff, sps_arrays, grad, r["drho"], r["ax"], r["ay"],
+                      nu, art, xsph, ddiff, tensile, sps_arrays, grad, r["drho"], r["ax"], r["ay"],
                       r["xvx"], r["xvy"], r["a_over_h"], r["mu_max"])
 
     if sps is None:
@@ -210,7 +210,7 @@ def test_variable_h_path_matches_the_constant_h_path():
 
 
 def reference_rates(x, y, vx, vy, rho, kind, pterm, h, mass, nu, art, xsph, ddiff, sps_stress_,
-                    r0, D):
+                    r0, D, tensile):
     """The sums of the rates module's docstring, pair by pair over all N^2 pairs (numpy): the
     definition the half-stencil loop must reproduce."""
     from sphwave_cli.sph.kernels import SIGMA_2D
@@ -234,6 +234,10 @@ def reference_rates(x, y, vx, vy, rho, kind, pterm, h, mass, nu, art, xsph, ddif
     coef += mj * 16 * nu / (rho[:, None] + rhoj) * udx * inv * f
     alpha, c = art
     coef += np.where(udx < 0, mj * alpha * c * hij * udx * inv / (0.5 * (rho[:, None] + rhoj)) * f, 0)
+    r_t, dp = tensile
+    qp = dp / hij
+    w_dp = np.where(qp < 1.0, 1 - 1.5 * qp ** 2 + 0.75 * qp ** 3, 0.25 * (2 - qp) ** 3)
+    coef -= mj * (r_t[:, None] + r_t[None, :]) * (shape_w / w_dp) ** 4 * f
     sxx, sxy, syy = (a[:, None] + a[None, :] for a in sps_stress_)
     ax = (coef * dx + mj * f * (sxx * dx + sxy * dy)).sum(1)
     ay = (coef * dy + mj * f * (sxy * dx + syy * dy)).sum(1)
@@ -271,8 +275,9 @@ def mixed_cloud():
     mass = RHO0 * DX * DX * (1 + rng.uniform(-0.1, 0.1, x.size))
     pterm = 1e5 * ((rho / RHO0) ** 7 - 1) / rho ** 2
     stress = tuple(np.where(kind == 0, rng.normal(0, 1e-3, x.size), 0.0) for _ in range(3))
+    r_t = np.where(pterm < 0, -0.2 * pterm, 0.01 * pterm)
     opts = dict(rho=rho, kind=kind, pterm=pterm, h=h, mass=mass, nu=1e-3, art=(0.1, 50.0),
-                xsph=0.03, ddiff=0.1 * H * 50.0, r0=0.9 * DX, D=5.0)
+                xsph=0.03, ddiff=0.1 * H * 50.0, r0=0.9 * DX, D=5.0, tensile=(r_t, DX))
     return x, y, vx, vy, stress, opts
 
 
@@ -290,7 +295,8 @@ def _rates_with_stress(x, y, vx, vy, stress, opts, reach):
     grad = tuple(np.zeros(n) for _ in range(4))
     compute_rates(x, y, vx, vy, rho, mass / rho, mass, h, kind, pterm, grid.cell, grid.start,
                   grid.index, grid.ncx, grid.ncy, grid.reach, None, o["r0"], o["D"], 0.0, 0.0,
-                  o["nu"], o["art"], o["xsph"], o["ddiff"], tuple(a.copy() for a in stress), grad,
+                  o["nu"], o["art"], o["xsph"], o["ddiff"], o.get("tensile"),
+                  tuple(a.copy() for a in stress), grad,
                   r["drho"], r["ax"], r["ay"], r["xvx"], r["xvy"], r["a_over_h"], r["mu_max"])
     r.update({f"grad{k}": g for k, g in enumerate(grad)})
     return r
@@ -304,7 +310,7 @@ def test_half_stencil_loop_matches_the_all_pairs_sums(mixed_cloud, reach):
     got = _rates_with_stress(x, y, vx, vy, stress, opts, reach)
     ref = reference_rates(x, y, vx, vy, opts["rho"], opts["kind"], opts["pterm"], opts["h"],
                           opts["mass"], opts["nu"], opts["art"], opts["xsph"], opts["ddiff"],
-                          stress, opts["r0"], opts["D"])
+                          stress, opts["r0"], opts["D"], opts["tensile"])
     fluid = opts["kind"] == 0
     for key, want in ref.items():
         have = np.where(fluid, got[key], 0.0) if key != "drho" else got[key]
@@ -326,6 +332,29 @@ def test_pair_loop_result_does_not_depend_on_the_thread_count(mixed_cloud):
         numba.set_num_threads(before)
     for key in ("drho", "ax", "ay", "xvx", "xvy", "mu_max", "grad0", "grad3"):
         assert np.array_equal(one[key], many[key]), key
+
+
+def test_tensile_correction_repels_close_pairs_only():
+    """Monaghan's artificial pressure: two fluid particles at rest at zero pressure feel
+    nothing; under positive pressure a pair closer than the spacing is pushed apart harder than
+    by the pressure alone, and the extra push fades as (W(r)/W(dp))^4 with distance."""
+    def push(r, p_term):
+        x, y = np.array([0.0, r]), np.array([0.0, 0.0])
+        pterm = np.full(2, p_term)
+        plain = evaluate(x, y, 0 * x, 0 * x, pterm=pterm)
+        r_t = np.where(pterm < 0, -0.2 * pterm, 0.01 * pterm)
+        corr = evaluate(x, y, 0 * x, 0 * x, pterm=pterm, tensile=(r_t, DX))
+        return plain["ax"][0], corr["ax"][0]
+    plain, corr = push(0.5 * DX, 0.0)
+    assert plain == 0.0 and corr == 0.0
+    plain, corr = push(0.5 * DX, 100.0 / RHO0 ** 2)
+    assert plain < 0.0 and corr < plain  # particle 0 pushed away from 1 (towards -x), harder
+    extra_near = corr - plain
+    plain, corr = push(1.5 * DX, 100.0 / RHO0 ** 2)
+    assert abs(corr - plain) < 0.1 * abs(extra_near)
+    # negative pressure: the correction is repulsive too (it stops clumping)
+    plain, corr = push(0.5 * DX, -100.0 / RHO0 ** 2)
+    assert plain > 0.0 and corr < plain
 
 
 class TestTimeStep:
