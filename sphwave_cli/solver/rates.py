@@ -46,7 +46,8 @@ from sphwave_cli.sph.eos import tait_pressure
 from sphwave_cli.sph.kernels import SIGMA_2D, shape_f, shape_w
 
 FLUID = 0
-# Independent queues of stripes for the threads of the pair loop (at least the thread count).
+# Runs of stripes of equal work for the threads of the pair loop (a multiple of the thread
+# count: numba gives each thread an equal share of the lanes).
 LANES = 16
 
 # error_model="numpy": a float division by zero gives inf/NaN (caught by the guard) instead of
@@ -145,17 +146,18 @@ def compute_rates(x, y, vx, vy, rho, vol, mass, h, kind, pterm, cell, start, ind
     """
     width = max(reach, 1)
     n_stripes = (ncy + width - 1) // width
+    bounds = np.empty(LANES + 1, np.int64)
     for parity in range(2):
-        # lane w takes stripes parity + 2 w, parity + 2 (w + LANES), ...: interleaved, so the
-        # water (often in the lowest rows) is shared out among the lanes, and the lanes among
-        # the threads
+        # the stripes of this parity in LANES runs of about equal particle count (the work),
+        # so that threads taking equal numbers of lanes get equal work
+        _balance_lanes(parity, n_stripes, width, ncx, ncy, start, bounds)
         for lane in prange(LANES):
             if parity == 1 and lane == 0:
                 # rows of stripe 0 are complete after the even pass (nothing below them)
                 _finish_rows(start[0], start[min(width, ncy) * ncx], index, kind, h, gx, gy,
                              ax, ay, a_over_h)
-            for stripe in range(parity + 2 * lane, n_stripes, 2 * LANES):
-                row0 = stripe * width
+            for m in range(bounds[lane], bounds[lane + 1]):
+                row0 = (parity + 2 * m) * width
                 row1 = min(row0 + width, ncy)
                 # the rows this stripe writes: its own and those of the next stripe
                 k_own, k_end = start[row0 * ncx], start[min(row0 + 2 * width, ncy) * ncx]
@@ -168,6 +170,31 @@ def compute_rates(x, y, vx, vy, rho, vol, mass, h, kind, pterm, cell, start, ind
                 if parity == 1:
                     # both stripes that touch these rows are done
                     _finish_rows(k_own, k_end, index, kind, h, gx, gy, ax, ay, a_over_h)
+
+
+@njit(cache=True)
+def _balance_lanes(parity, n_stripes, width, ncx, ncy, start, bounds):
+    """Split the stripes parity, parity + 2, ... (numbered m = 0, 1, ...) into len(bounds) - 1
+    consecutive runs, run l being m in bounds[l]:bounds[l + 1], of about equal particle count.
+    Every stripe is in a run, empty ones too (they still zero and finish their rows)."""
+    lanes = bounds.shape[0] - 1
+    n = (n_stripes - parity + 1) // 2
+    total = 0
+    for m in range(n):
+        row0 = (parity + 2 * m) * width
+        total += start[min(row0 + width, ncy) * ncx] - start[row0 * ncx]
+    bounds[0] = 0
+    lane = 1
+    before = 0  # particles in the stripes before stripe m
+    for m in range(n):
+        row0 = (parity + 2 * m) * width
+        while lane < lanes and before * lanes >= lane * total:
+            bounds[lane] = m
+            lane += 1
+        before += start[min(row0 + width, ncy) * ncx] - start[row0 * ncx]
+    while lane <= lanes:
+        bounds[lane] = n
+        lane += 1
 
 
 @njit(cache=True)
