@@ -5,6 +5,7 @@ resolutions, with the errors of each run, the observed orders of convergence and
     python scripts/bench_accuracy.py                # dx = a/20, a/40, a/60, a/100 (~10 min here)
     python scripts/bench_accuracy.py --quick        # dx = a/10, a/20, a/30 (about a minute)
     python scripts/bench_accuracy.py --options      # also SPS off, XSPH off, c = 63, delta-SPH on a/20-a/60
+    python scripts/bench_accuracy.py --still        # the still tank alone: paper, delta-SPH, alpha
 
 Kernels are compiled by a short warm-up run before anything is timed. Writes
 ``bench/accuracy.csv``, ``bench/accuracy.md`` (the table, the orders, the command and the
@@ -96,21 +97,60 @@ def dam_break(n, threads, extra=()):
             "curve": (t_star, x_star, h_star)}
 
 
-def still_water(n, threads):
+def still_water(n, threads, extra=(), end_time=1.0):
     dx = 1.0 / n
     y_probe = 0.1
     sim, summary, gauges = run(ROOT / "cases" / "still_water.toml",
-                               [f"particles.dx={dx!r}", "end_time=1.0",
-                                f"gauges.pressure_points=[[1.0, {y_probe}]]"], threads)
+                               [f"particles.dx={dx!r}", f"end_time={end_time!r}",
+                                f"gauges.pressure_points=[[1.0, {y_probe}]]", *extra], threads)
     _, data = gauges["gauges_pressure"]
-    late = data[:, 0] >= 0.5
+    late = data[:, 0] >= end_time - 0.5
     p_mean = float(np.nanmean(data[late, 1]))
     fluid = sim.kind == 0
     speed = np.hypot(sim.vx[fluid], sim.vy[fluid])
     return {"hydrostatic_error_pct": 100.0 * abs(p_mean / (1000.0 * G * (1.0 - y_probe)) - 1.0),
+            "hydrostatic_signed_pct": 100.0 * (p_mean / (1000.0 * G * (1.0 - y_probe)) - 1.0),
+            "particles": summary["particles"]["total"], "steps": summary["steps"],
             "spurious_speed_max": float(speed.max() / math.sqrt(G * 1.0)),
             "spurious_speed_mean": float(speed.mean() / math.sqrt(G * 1.0)),
             "still_wall_s": summary["wall_time_s"]}
+
+
+def still_ladder(ladder, threads, out: Path, argv, end_time):
+    """The still tank alone on the ladder, the paper's model against the two damping options:
+    does the hydrostatic error converge, and what keeps the tank still."""
+    variants = (("paper", []), ("delta-SPH 0.1", ["physics.density_diffusion=0.1"]),
+                ("artificial viscosity 0.01", ["physics.artificial_alpha=0.01"]))
+    rows = []
+    started = time.time()
+    for label, extra in variants:
+        for n in ladder:
+            r = still_water(n, threads, extra, end_time)
+            r.update(variant=label, n_per_a=n, dx=1.0 / n)
+            rows.append(r)
+            print(f"still {label} dx = 1/{n}: {r['particles']} particles, p error "
+                  f"{r['hydrostatic_signed_pct']:+.2f} %, u_max {r['spurious_speed_max']:.3f} sqrt(gH), "
+                  f"mean {r['spurious_speed_mean']:.4f}", flush=True)
+    m = machine()
+    cmd = "python scripts/bench_accuracy.py " + " ".join(argv if argv is not None else sys.argv[1:])
+    lines = ["# Still water: hydrostatic pressure and spurious speed on the ladder", "",
+             f"Command: `{cmd.strip()}` ({(time.time() - started) / 60:.0f} min). Machine: "
+             f"{m['cpu']}, {m['cores']} cores. Tank 2 m x 1 m of water, c = 40 m/s, run for "
+             f"{end_time:g} s; pressure at 0.9 m depth averaged over the last 0.5 s against "
+             "rho0 g (H - y); speeds at the end, over sqrt(g H).", "",
+             "| variant | dx | particles | steps | wall s | pressure error % | u_max / sqrt(gH) | mean u / sqrt(gH) |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['variant']} | 1/{r['n_per_a']} m | {r['particles']} | {r['steps']} | "
+                     f"{r['still_wall_s']:.1f} | {r['hydrostatic_signed_pct']:+.2f} | "
+                     f"{r['spurious_speed_max']:.3f} | {r['spurious_speed_mean']:.4f} |")
+    lines.append("")
+    for label, _ in variants:
+        sub = [r for r in rows if r["variant"] == label]
+        order = convergence_order([r["dx"] for r in sub], [r["hydrostatic_error_pct"] for r in sub])
+        lines.append(f"- {label}: observed order of the pressure error {order:.2f}")
+    (out / "accuracy_still.md").write_text("\n".join(lines) + "\n")
+    print(f"wrote {out / 'accuracy_still.md'}")
 
 
 def main(argv=None):
@@ -120,11 +160,20 @@ def main(argv=None):
     ap.add_argument("--options", action="store_true", help="also compare physics options")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--out", default=str(ROOT / "bench"))
+    ap.add_argument("--still", action="store_true",
+                    help="only the still tank on the ladder: paper, delta-SPH, artificial viscosity")
+    ap.add_argument("--still-time", type=float, default=1.0, help="still-tank run time (s)")
     args = ap.parse_args(argv)
     ladder = [int(v) for v in args.ladder.split(",") if v] or ([10, 20, 30] if args.quick
                                                               else [20, 40, 60, 100])
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    if args.still:
+        for extra in ([], ["physics.density_diffusion=0.1"], ["physics.artificial_alpha=0.01"]):
+            run(ROOT / "cases" / "still_water.toml", ["end_time=0.002", "output.gauge_interval=0.001",
+                                                      *extra], args.threads)
+        still_ladder(ladder, args.threads, out, argv, args.still_time)
+        return
     started = time.time()
     warm_up(args.threads)
     run(ROOT / "cases" / "still_water.toml", ["end_time=0.002", "output.gauge_interval=0.001"], args.threads)

@@ -131,10 +131,11 @@ def bench_one(case_path, overrides, target_particles, threads, steps, warmup, wi
     finally:
         for owner, name, original in originals:
             setattr(owner, name, original)
+    # the run's peak (stepping and a snapshot write), before the pair count's k-d tree
+    peak_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     pairs = count_pairs(sim)
     evals = 2 if case.time.integrator == "symplectic" else 1
     n = sim.n
-    peak_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     other = wall - sum(timers.seconds.values())
     shares = {k: v / wall for k, v in sorted(timers.seconds.items())}
     shares["python/other"] = other / wall

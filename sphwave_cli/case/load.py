@@ -95,6 +95,12 @@ def case_from_dict(raw: dict, source="<case>") -> Case:
     return case
 
 
+# Steps after which the paper's model (no artificial viscosity, no density diffusion) shows
+# growing acoustic noise: energy gained by the dam break, still water churning (measured,
+# scripts/bench_accuracy.py and scripts/stress.py).
+UNDAMPED_STEPS = 15000
+
+
 def case_warnings(case: Case) -> list[str]:
     """Advice that does not stop a run (for example a low speed of sound)."""
     out = []
@@ -104,6 +110,17 @@ def case_warnings(case: Case) -> list[str]:
     if case.fluid.c < 10.0 * u_max:
         out.append(f"fluid.c = {case.fluid.c:g} m/s is below 10x the estimated largest speed "
                    f"sqrt(2 g H) = {u_max:.3g} m/s: expect density errors above 1 %")
+    ph = case.physics
+    # the acoustic step at rest, Eq. 12: a lower bound on the steps the run takes
+    steps = case.end_time * case.fluid.c / (case.time.cfl_sound * case.particles.h_factor
+                                            * case.particles.dx)
+    if steps > UNDAMPED_STEPS and ph.density_diffusion == 0.0 and ph.artificial_alpha == 0.0:
+        out.append(f"this run takes at least {steps:,.0f} steps with neither "
+                   "physics.density_diffusion nor physics.artificial_alpha: the paper's model "
+                   "does not damp acoustic noise, which grows with the number of steps "
+                   "(measured: the dam break gained 3 % of its energy in 16 800 steps and 16 % in "
+                   "30 100; docs/physics.md); for long or fine runs set "
+                   "physics.density_diffusion = 0.1")
     return out
 
 
