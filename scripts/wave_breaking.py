@@ -60,6 +60,8 @@ def analyse(run: Path, from_time: float):
     centres = 0.5 * (edges[1:] + edges[:-1])
     eta_max = np.full(len(centres), -np.inf)
     eta_min = np.full(len(centres), np.inf)
+    wet_count = np.zeros(len(centres), int)
+    closest = np.zeros(len(centres))  # largest u_crest / C seen at each x
     bed_top = np.full(len(centres), np.nan)
     events = []
     for t, path in entries:
@@ -70,12 +72,19 @@ def analyse(run: Path, from_time: float):
         wet = ~np.isnan(top)
         eta_max[wet] = np.maximum(eta_max[wet], eta[wet])
         eta_min[wet] = np.minimum(eta_min[wet], eta[wet])
-        for k, ratio, depth, eta_k in breaking_crests(x, y, vx, kind, edges, dx, still, G):
-            events.append((t, float(centres[k]), "u >= C", ratio, depth, eta_k))
+        wet_count += wet
+        for k, ratio, depth, eta_k in breaking_crests(x, y, vx, kind, edges, dx, still, G, 0.0):
+            closest[k] = max(closest[k], ratio)
+            if ratio >= 1.0:
+                events.append((t, float(centres[k]), "u >= C", ratio, depth, eta_k))
         depth = still - np.where(np.isnan(bed), 0.0, bed + 0.5 * dx)
         for k in overturned_bins(x, y, kind, edges, dx, still):
             events.append((t, float(centres[k]), "overturning", np.nan, float(depth[k]), float(eta[k])))
-    return dict(dx=dx, still=still, centres=centres, eta_max=eta_max, eta_min=eta_min,
+    # bins the paddle sweeps (dry in some snapshots) say nothing about the waves
+    always = wet_count == len(entries)
+    eta_max[~always], eta_min[~always], closest[~always] = np.nan, np.nan, 0.0
+    events = [e for e in events if always[np.searchsorted(edges, e[1]) - 1]]
+    return dict(dx=dx, still=still, centres=centres, eta_max=eta_max, eta_min=eta_min, closest=closest,
                 bed=np.where(np.isnan(bed_top), 0.0, bed_top + 0.5 * dx), events=events,
                 times=(entries[0][0], entries[-1][0]))
 
@@ -84,11 +93,24 @@ def report(a) -> str:
     ev = a["events"]
     lines = [f"snapshots from t = {a['times'][0]:.2f} to {a['times'][1]:.2f} s, still water at "
              f"y = {a['still']:.3f} m, dx = {a['dx']:g} m"]
+    c = a["centres"]
     H = a["eta_max"] - a["eta_min"]
-    ok = np.isfinite(H)
-    k = int(np.nanargmax(np.where(ok, H, np.nan)))
-    lines.append(f"largest wave height H = max eta - min eta: {H[k]:.3f} m at x = {a['centres'][k]:.2f} m "
-                 f"(still depth there {a['still'] - a['bed'][k]:.3f} m)")
+    # away from the paddle's evanescent near field (one depth)
+    far = c >= np.nanmin(np.where(np.isfinite(H), c, np.nan)) + a["still"]
+    k = int(np.nanargmax(np.where(far, H, np.nan)))
+    lines.append(f"largest wave height H = max eta - min eta, one depth or more from the paddle: "
+                 f"{H[k]:.3f} m at x = {c[k]:.2f} m (still depth there {a['still'] - a['bed'][k]:.3f} m)")
+    rising = np.flatnonzero(a["bed"] > a["dx"])
+    toe = float(c[rising[0]]) if len(rising) else None
+    if toe is not None:
+        lines.append(f"the bed starts to rise at x = {toe:.2f} m")
+    regions = ((c.min(), toe), (toe, c.max() + 1.0)) if toe is not None else ((c.min(), c.max() + 1.0),)
+    for lo, hi in regions:
+        m = (c >= lo) & (c < hi)
+        if m.any() and a["closest"][m].max() > 0:
+            k = np.flatnonzero(m)[np.argmax(a["closest"][m])]
+            lines.append(f"x = {lo:.1f}-{min(hi, c.max()):.1f} m: crests came closest to breaking at "
+                         f"x = {c[k]:.2f} m, u_crest / C = {a['closest'][k]:.2f}")
     if not ev:
         lines.append("no breaking crest found (u_crest < C everywhere, no overturning)")
         return "\n".join(lines)

@@ -155,12 +155,13 @@ def _runs(sorted_ids):
     return np.concatenate([[0], cut]), np.concatenate([cut, [len(sorted_ids)]])
 
 
-def breaking_crests(x, y, vx, kind, edges, dx, still_level, g=9.81):
+def breaking_crests(x, y, vx, kind, edges, dx, still_level, g=9.81, threshold=1.0):
     """Crests that break by the kinematic criterion: the fastest fluid particle within 2 dx of
     a crest top moves forward at least as fast as a crest can travel in that depth,
     u >= C = sqrt(g (d + eta)) (d still depth from the bed under the bin, eta crest elevation).
     Crests are local maxima of the surface over +-5 bins above the still level by dx/4.
-    Returns (bin, u / C, still depth, eta) for each breaking crest."""
+    Returns (bin, u / C, still depth, eta) for each crest with u / C >= ``threshold`` (1: the
+    breaking ones; 0: every crest, to see how close to breaking they come)."""
     top, bed = surface_profile(x, y, kind, edges)
     eta = top - still_level
     # the top wall particle lies dx/2 below the wall line; no wall particle: the bed is y = 0
@@ -175,6 +176,6 @@ def breaking_crests(x, y, vx, kind, edges, dx, still_level, g=9.81):
         near = fluid & (np.abs(b - k) <= 1) & (y > top[k] - 2.0 * dx)
         c = math.sqrt(g * max(depth[k] + eta[k], dx))
         ratio = float(vx[near].max()) / c
-        if ratio >= 1.0:
+        if ratio >= threshold:
             out.append((k, ratio, float(depth[k]), float(eta[k])))
     return out
