@@ -30,7 +30,7 @@ from sphwave_cli.solver.timestep import time_step
 
 # Rough throughput of this code on one core of a 2-core machine, for `sphwave check`'s
 # run-time estimate only (measured by scripts/bench_speed.py; see bench/).
-NOMINAL_PARTICLE_STEPS_PER_S = 1.5e6
+NOMINAL_PARTICLE_STEPS_PER_S = 2.2e6  # 2.0-2.8 M measured from 500k to 8k particles
 
 
 def paddle_signal(case: Case, case_dir: Path):
