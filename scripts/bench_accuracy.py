@@ -110,7 +110,7 @@ def still_water(n, threads, extra=(), end_time=1.0):
     speed = np.hypot(sim.vx[fluid], sim.vy[fluid])
     return {"hydrostatic_error_pct": 100.0 * abs(p_mean / (1000.0 * G * (1.0 - y_probe)) - 1.0),
             "hydrostatic_signed_pct": 100.0 * (p_mean / (1000.0 * G * (1.0 - y_probe)) - 1.0),
-            "particles": summary["particles"]["total"], "steps": summary["steps"],
+            "still_particles": summary["particles"]["total"], "still_steps": summary["steps"],
             "spurious_speed_max": float(speed.max() / math.sqrt(G * 1.0)),
             "spurious_speed_mean": float(speed.mean() / math.sqrt(G * 1.0)),
             "still_wall_s": summary["wall_time_s"]}
@@ -128,7 +128,7 @@ def still_ladder(ladder, threads, out: Path, argv, end_time):
             r = still_water(n, threads, extra, end_time)
             r.update(variant=label, n_per_a=n, dx=1.0 / n)
             rows.append(r)
-            print(f"still {label} dx = 1/{n}: {r['particles']} particles, p error "
+            print(f"still {label} dx = 1/{n}: {r['still_particles']} particles, p error "
                   f"{r['hydrostatic_signed_pct']:+.2f} %, u_max {r['spurious_speed_max']:.3f} sqrt(gH), "
                   f"mean {r['spurious_speed_mean']:.4f}", flush=True)
     m = machine()
@@ -141,7 +141,7 @@ def still_ladder(ladder, threads, out: Path, argv, end_time):
              "| variant | dx | particles | steps | wall s | pressure error % | u_max / sqrt(gH) | mean u / sqrt(gH) |",
              "|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append(f"| {r['variant']} | 1/{r['n_per_a']} m | {r['particles']} | {r['steps']} | "
+        lines.append(f"| {r['variant']} | 1/{r['n_per_a']} m | {r['still_particles']} | {r['still_steps']} | "
                      f"{r['still_wall_s']:.1f} | {r['hydrostatic_signed_pct']:+.2f} | "
                      f"{r['spurious_speed_max']:.3f} | {r['spurious_speed_mean']:.4f} |")
     lines.append("")

@@ -30,7 +30,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from sphwave_cli.analysis import breaking_crests, overturned_bins, surface_profile  # noqa: E402
+from sphwave_cli.analysis import (bed_level, breaking_crests, overturned_bins,  # noqa: E402
+                                  surface_profile)
 from sphwave_cli.output.vtu import read_pvd  # noqa: E402
 
 G = 9.81
@@ -77,7 +78,7 @@ def analyse(run: Path, from_time: float):
             closest[k] = max(closest[k], ratio)
             if ratio >= 1.0:
                 events.append((t, float(centres[k]), "u >= C", ratio, depth, eta_k))
-        depth = still - np.where(np.isnan(bed), 0.0, bed + 0.5 * dx)
+        depth = still - bed_level(bed, dx)
         for k in overturned_bins(x, y, kind, edges, dx, still):
             events.append((t, float(centres[k]), "overturning", np.nan, float(depth[k]), float(eta[k])))
     # bins the paddle sweeps (dry in some snapshots) say nothing about the waves
@@ -85,7 +86,7 @@ def analyse(run: Path, from_time: float):
     eta_max[~always], eta_min[~always], closest[~always] = np.nan, np.nan, 0.0
     events = [e for e in events if always[np.searchsorted(edges, e[1]) - 1]]
     return dict(dx=dx, still=still, centres=centres, eta_max=eta_max, eta_min=eta_min, closest=closest,
-                bed=np.where(np.isnan(bed_top), 0.0, bed_top + 0.5 * dx), events=events,
+                bed=bed_level(bed_top, dx), events=events,
                 times=(entries[0][0], entries[-1][0]))
 
 

@@ -128,6 +128,12 @@ def surface_profile(x, y, kind, edges):
     return top, bed
 
 
+def bed_level(bed_top, dx):
+    """The bed line under each bin from ``surface_profile``'s highest wall particle, which lies
+    dx/2 below it; a bin with no wall particle has its bed at y = 0."""
+    return np.where(np.isnan(bed_top), 0.0, bed_top + 0.5 * dx)
+
+
 def overturned_bins(x, y, kind, edges, dx, still_level):
     """Bins where a wave overturns: air under fluid, a vertical gap of more than 3 dx between
     fluid particles above half the still depth, with fluid above the still level (a jet thrown
@@ -164,8 +170,7 @@ def breaking_crests(x, y, vx, kind, edges, dx, still_level, g=9.81, threshold=1.
     breaking ones; 0: every crest, to see how close to breaking they come)."""
     top, bed = surface_profile(x, y, kind, edges)
     eta = top - still_level
-    # the top wall particle lies dx/2 below the wall line; no wall particle: the bed is y = 0
-    depth = still_level - np.where(np.isnan(bed), 0.0, bed + 0.5 * dx)
+    depth = still_level - bed_level(bed, dx)
     fluid = kind == 0
     b = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, len(top) - 1)
     out = []

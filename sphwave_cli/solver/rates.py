@@ -4,9 +4,9 @@ Each pair is evaluated once and given to both particles (the kernel, its gradien
 term are symmetric or antisymmetric in a and b): half the distance checks and kernel
 evaluations of a gather loop, which visits every pair from both sides. Threads take stripes of
 cell rows that cannot write the same particle (see ``compute_rates``); the sums come out the
-same, bit for bit, for any thread count. Eq. 11 needs the SPS stress of both particles of a pair: the pass accumulates the
-velocity gradient, ``sps_stress`` turns it into the stress (O(N)), and the next pass uses it,
-one step late, instead of a separate gradient pass first.
+same, bit for bit, for any thread count. Eq. 11 needs the SPS stress of both particles of a
+pair: the pass accumulates the velocity gradient, ``sps_stress`` turns it into the stress
+(O(N)), and the next pass uses it, one step late, instead of a separate gradient pass first.
 
 Terms, for fluid particle a and neighbour b (x_ab = x_a - x_b, u_ab = u_a - u_b,
 grad_a W_ab = F_ab x_ab, h_ab = (h_a + h_b)/2, V_b = m_b / rho_b):
@@ -56,10 +56,10 @@ KERNEL = dict(cache=True, parallel=True, error_model="numpy", fastmath=True)
 
 
 # Monaghan (2000) artificial pressure R_a = eps |P_a| / rho_a^2: eps at negative pressure
-# (tensile instability) and at positive pressure (pairing), the values SPHysics uses.
+# (tensile instability) and at positive pressure (pairing), the values SPHysics uses; the pair
+# loop raises f_ab to the power n = 4 by two squarings.
 TENSILE_EPS_NEGATIVE = 0.2
 TENSILE_EPS_POSITIVE = 0.01
-TENSILE_N = 4
 
 
 @njit(**KERNEL)
@@ -77,15 +77,6 @@ def pressure_terms(rho, mass, rho0, b, gamma, gamma_int, pressure, pterm, vol, t
                 tensile[i] = -TENSILE_EPS_NEGATIVE * pterm[i]
             else:
                 tensile[i] = TENSILE_EPS_POSITIVE * pterm[i]
-
-
-@njit(cache=True, inline="always")
-def _row_range(cell_i, ncx, ncy, reach):
-    """Rows and column span of the (2 reach + 1)^2 block of cells around a particle's cell. The
-    cells of one row are consecutive in the cell list, so each row is one contiguous slice."""
-    cx, cy = cell_i % ncx, cell_i // ncx
-    return (max(cy - reach, 0), min(cy + reach + 1, ncy), max(cx - reach, 0),
-            min(cx + reach, ncx - 1))
 
 
 @njit(**KERNEL)
