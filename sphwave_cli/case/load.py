@@ -114,13 +114,15 @@ def case_warnings(case: Case) -> list[str]:
     # the acoustic step at rest, Eq. 12: a lower bound on the steps the run takes
     steps = case.end_time * case.fluid.c / (case.time.cfl_sound * case.particles.h_factor
                                             * case.particles.dx)
-    if steps > UNDAMPED_STEPS and ph.density_diffusion == 0.0 and ph.artificial_alpha == 0.0:
-        out.append(f"this run takes at least {steps:,.0f} steps with neither "
-                   "physics.density_diffusion nor physics.artificial_alpha: the paper's model "
-                   "does not damp acoustic noise, which grows with the number of steps "
-                   "(measured: the dam break gained 3 % of its energy in 16 800 steps and 16 % in "
-                   "30 100; docs/physics.md); for long or fine runs set "
-                   "physics.density_diffusion = 0.1")
+    undamped = (ph.density_filter == "none" and ph.density_diffusion == 0.0
+                and ph.artificial_alpha == 0.0)
+    if steps > UNDAMPED_STEPS and undamped:
+        out.append(f"this run takes at least {steps:,.0f} steps with physics.density_filter = "
+                   "\"none\" and neither physics.density_diffusion nor physics.artificial_alpha: "
+                   "the paper's model as printed does not damp acoustic noise, which grows with "
+                   "the number of steps (measured: the dam break gained 3 % of its energy in "
+                   "16 800 steps and 16 % in 30 100; docs/physics.md); for long or fine runs "
+                   "keep the default physics.density_filter = \"shepard\"")
     return out
 
 

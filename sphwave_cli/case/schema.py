@@ -111,6 +111,12 @@ class Physics:
     density_diffusion: float = spec(0.0, "delta-SPH density diffusion coefficient (Molteni & "
                                     "Colagrossi 2009), beyond the paper; 0 is off, 0.1 is usual",
                                     "", ge=0.0, le=1.0)
+    density_filter: str = spec("shepard", "density re-initialisation every density_filter_every "
+                               "steps, beyond the paper's equations: shepard (SPHysics' "
+                               "zeroth-order filter; keeps still water still) or none (the paper "
+                               "as printed, whose acoustic noise grows)", choices=("none", "shepard"))
+    density_filter_every: int = spec(30, "steps between density filter passes (SPHysics: 30)", "",
+                                     ge=1, le=10000)
     tensile_correction: bool = spec(False, "Monaghan (2000) artificial pressure against particle "
                                     "pairing/clumping, as SPHysics applies with the cubic spline "
                                     "(eps 0.2 at negative, 0.01 at positive pressure, n = 4); "

@@ -19,6 +19,7 @@ from sphwave_cli.setup.geometry import Scene
 from sphwave_cli.sph.eos import integer_gamma
 from sphwave_cli.sph.neighbours import CellGrid
 from sphwave_cli.solver import integrate
+from sphwave_cli.solver.density_filter import shepard_filter
 from sphwave_cli.solver.rates import allocate_rates, compute_rates, pressure_terms, sps_stress
 from sphwave_cli.solver.timestep import time_step
 
@@ -37,6 +38,7 @@ class Physics:
     art: tuple[float, float] | None
     xsph_eps: float | None
     ddiff: float | None
+    filter_every: int  # Shepard density filter every this many steps; 0 is off
     tensile: bool
     sps: tuple[float, float] | None  # ((Cs dx)^2, CI dx^2)
     r0: float
@@ -52,6 +54,7 @@ class Physics:
             art=(ph.artificial_alpha, fl.c) if ph.artificial_alpha > 0.0 else None,
             xsph_eps=ph.xsph_eps if ph.xsph_eps > 0.0 else None,
             ddiff=ph.density_diffusion * scene.h_fluid * fl.c if ph.density_diffusion > 0.0 else None,
+            filter_every=ph.density_filter_every if ph.density_filter == "shepard" else 0,
             tensile=ph.tensile_correction,
             sps=((ph.sps_cs * dx) ** 2, ph.sps_ci * dx * dx) if ph.sps else None,
             r0=scene.r0, D=scene.D, gravity=(float(fl.gravity[0]), float(fl.gravity[1])))
@@ -145,10 +148,19 @@ class Simulation:
         """Advance one Eq. 12 time step (never past ``end_time``)."""
         if self.step_count % RESORT_EVERY == 0:
             self._resort()
+        every = self.physics.filter_every
+        if every > 0 and self.step_count > 0 and self.step_count % every == 0:
+            self._filter_density()
         if self.symplectic:
             self._step_symplectic(end_time)
+        elif every > 0:
+            # The filter changed rho^n but not rho^{n-1}: restart the leapfrog with an Euler step
+            # then, and only then. An Euler step adds energy to an undamped oscillation; Euler
+            # steps between the filter passes too made still water grow noise again (median
+            # speed 0.12 m/s after 10 s against 0.005, docs/physics.md).
+            self._step_verlet(end_time, euler=self.step_count % every == 0)
         else:
-            self._step_verlet(end_time)
+            self._step_verlet(end_time, self.step_count % self.case.time.verlet_euler_every == 0)
         self.step_count += 1
         self._grid_is_current = False
 
@@ -253,11 +265,19 @@ class Simulation:
         x_new = float(self.paddle.position(t_new))
         return x_new - self.paddle_x, float(self.paddle.velocity(t_new))
 
-    def _step_verlet(self, end_time):
+    def _filter_density(self):
+        """Shepard re-initialisation of the fluid density (physics.density_filter)."""
+        g = self.grid
+        g.build(self.x, self.y)
+        out = self.x_new  # scratch: the step overwrites it
+        shepard_filter(self.x, self.y, self.rho, self.mass, self.h, self.kind, g.cell, g.start,
+                       g.index, g.ncx, g.ncy, g.reach, out)
+        self.rho[:] = out
+
+    def _step_verlet(self, end_time, euler):
         a_over_h, nu_t = self._evaluate(self.x, self.y, self.vx, self.vy, self.rho)
         dt = self._time_step(a_over_h, nu_t, end_time)
         paddle_dx, paddle_u = self._paddle_motion(self.t + dt)
-        euler = self.step_count % self.case.time.verlet_euler_every == 0
         r = self.rates
         n_bad, rho_min, rho_max, u2_max = integrate.verlet_update(
             self.kind, self.x, self.y, self.vx, self.vy, self.rho, self.vx_prev, self.vy_prev,

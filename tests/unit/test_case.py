@@ -110,18 +110,21 @@ def test_missing_file(tmp_path):
 
 
 def test_long_undamped_run_warns_and_damping_silences_it():
-    """The paper's model gains energy over many steps: a run of more than UNDAMPED_STEPS with
-    neither damping term gets a warning; a short one, or one with either term, does not."""
+    """The paper's model as printed gains energy over many steps: a run of more than
+    UNDAMPED_STEPS with no density filter and neither damping term gets a warning; a short one,
+    or one with the default Shepard filter or either term, does not."""
     from sphwave_cli.case import case_warnings
     from sphwave_cli.case.load import UNDAMPED_STEPS
 
-    paper = load_case(CASES / "dambreak.toml")
+    printed = ["physics.density_filter=none"]
+    paper = load_case(CASES / "dambreak.toml", printed)
     steps = paper.end_time * paper.fluid.c / (paper.time.cfl_sound * paper.particles.h_factor
                                               * paper.particles.dx)
     assert steps > UNDAMPED_STEPS
-    assert any("density_diffusion" in w for w in case_warnings(paper))
-    short = load_case(CASES / "dambreak.toml", ["end_time=0.1"])
-    assert not any("density_diffusion" in w for w in case_warnings(short))
+    assert any("density_filter" in w for w in case_warnings(paper))
+    assert not any("density_filter" in w for w in case_warnings(load_case(CASES / "dambreak.toml")))
+    short = load_case(CASES / "dambreak.toml", printed + ["end_time=0.1"])
+    assert not any("density_filter" in w for w in case_warnings(short))
     for damped in ("physics.density_diffusion=0.1", "physics.artificial_alpha=0.01"):
-        case = load_case(CASES / "dambreak.toml", [damped])
-        assert not any("density_diffusion" in w for w in case_warnings(case)), damped
+        case = load_case(CASES / "dambreak.toml", printed + [damped])
+        assert not any("density_filter" in w for w in case_warnings(case)), damped
