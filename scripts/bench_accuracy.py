@@ -4,8 +4,14 @@ resolutions, with the errors of each run, the observed orders of convergence and
 
     python scripts/bench_accuracy.py                # dx = a/20, a/40, a/60, a/100 (~10 min here)
     python scripts/bench_accuracy.py --quick        # dx = a/10, a/20, a/30 (about a minute)
-    python scripts/bench_accuracy.py --options      # also SPS off, XSPH off, c = 63, delta-SPH on a/20-a/60
-    python scripts/bench_accuracy.py --still        # the still tank alone: paper, delta-SPH, alpha
+    python scripts/bench_accuracy.py --options      # also no filter, Shepard, SPS off, XSPH off,
+                                                    # c = 63, delta-SPH on a/20-a/60
+    python scripts/bench_accuracy.py --still        # the still tank alone: default, Shepard, no filter,
+                                                    # delta-SPH, alpha
+
+The ladder runs the default physics: the paper's terms and the MLS density filter every 30
+steps (beyond the paper; ``physics.density_filter = "none"`` is the paper as printed, the
+"no density filter" option rows).
 
 Kernels are compiled by a short warm-up run before anything is timed. Writes
 ``bench/accuracy.csv``, ``bench/accuracy.md`` (the table, the orders, the command and the
@@ -117,10 +123,14 @@ def still_water(n, threads, extra=(), end_time=1.0):
 
 
 def still_ladder(ladder, threads, out: Path, argv, end_time):
-    """The still tank alone on the ladder, the paper's model against the two damping options:
-    does the hydrostatic error converge, and what keeps the tank still."""
-    variants = (("paper", []), ("delta-SPH 0.1", ["physics.density_diffusion=0.1"]),
-                ("artificial viscosity 0.01", ["physics.artificial_alpha=0.01"]))
+    """The still tank alone on the ladder, the default (MLS filter) against the paper as
+    printed and the two damping options in place of the filter: does the hydrostatic error
+    converge, and what keeps the tank still."""
+    none = "physics.density_filter=none"
+    variants = (("default (MLS filter)", []), ("Shepard filter", ["physics.density_filter=shepard"]),
+                ("no filter (the paper as printed)", [none]),
+                ("delta-SPH 0.1, no filter", [none, "physics.density_diffusion=0.1"]),
+                ("artificial viscosity 0.01, no filter", [none, "physics.artificial_alpha=0.01"]))
     rows = []
     started = time.time()
     for label, extra in variants:
@@ -161,7 +171,8 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--out", default=str(ROOT / "bench"))
     ap.add_argument("--still", action="store_true",
-                    help="only the still tank on the ladder: paper, delta-SPH, artificial viscosity")
+                    help="only the still tank on the ladder: default, Shepard, no filter, "
+                    "delta-SPH, artificial viscosity")
     ap.add_argument("--still-time", type=float, default=1.0, help="still-tank run time (s)")
     args = ap.parse_args(argv)
     ladder = [int(v) for v in args.ladder.split(",") if v] or ([10, 20, 30] if args.quick
@@ -169,7 +180,10 @@ def main(argv=None):
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     if args.still:
-        for extra in ([], ["physics.density_diffusion=0.1"], ["physics.artificial_alpha=0.01"]):
+        for extra in ([], ["physics.density_filter=shepard"], ["physics.density_filter=none"],
+                      ["physics.density_filter=none",
+                      "physics.density_diffusion=0.1"], ["physics.density_filter=none",
+                                                         "physics.artificial_alpha=0.01"]):
             run(ROOT / "cases" / "still_water.toml", ["end_time=0.002", "output.gauge_interval=0.001",
                                                       *extra], args.threads)
         still_ladder(ladder, args.threads, out, argv, args.still_time)
@@ -181,7 +195,7 @@ def main(argv=None):
     for n in ladder:
         row = dam_break(n, args.threads)
         row.update(still_water(n, args.threads))  # the still tank: 1 m deep, same dx
-        row["variant"] = "paper"
+        row["variant"] = "default"
         rows.append(row)
         print(f"a/{n}: {row['particles']} particles, {row['wall_s']:.0f} s, front RMS "
               f"{row['front_rms']:.3f} (shifted {row['front_rms_shifted']:.3f} by t* "
@@ -197,8 +211,12 @@ def main(argv=None):
                                       if row is not rows[-1] else math.nan)
     variants = []
     if args.options:
-        for label, extra in (("SPS off", ["physics.sps=false"]), ("XSPH off", ["physics.xsph_eps=0"]),
-                             ("c = 63 m/s", ["fluid.c=63"]), ("delta-SPH 0.1", ["physics.density_diffusion=0.1"])):
+        none = "physics.density_filter=none"
+        for label, extra in (("no density filter (the paper as printed)", [none]),
+                             ("Shepard filter", ["physics.density_filter=shepard"]),
+                             ("SPS off", ["physics.sps=false"]), ("XSPH off", ["physics.xsph_eps=0"]),
+                             ("c = 63 m/s", ["fluid.c=63"]),
+                             ("delta-SPH 0.1 instead of the filter", [none, "physics.density_diffusion=0.1"])):
             warm_up(args.threads, extra)
             for n in ladder[:3]:
                 row = dam_break(n, args.threads, extra)
@@ -236,7 +254,9 @@ def write_markdown(path, rows, variants, orders, argv, seconds):
     lines = [f"# Dam break: accuracy against run time", "",
              f"Command: `{cmd.strip()}` ({seconds / 60:.0f} min). Machine: {m['cpu']}, "
              f"{m['cores']} cores, Python {m['python']}, numba {m['numba']}. "
-             f"Runs to t = {END_TIME} s (t* = {END_TIME * math.sqrt(2 * G):.2f}), 2 threads.", "",
+             f"Runs to t = {END_TIME} s (t* = {END_TIME * math.sqrt(2 * G):.2f}), 2 threads. "
+             "Physics: the default, the paper's terms and the MLS density filter every 30 "
+             "steps (the 'no density filter' rows are the paper as printed).", "",
              "| dx | particles | steps | wall s | M p-steps/s | front RMS | front max | front RMS, shifted (t* shift) | front RMS vs finest | H* RMS vs finest | max density dev % | energy lost % | hydrostatic err % | spurious u_max/sqrt(gH) |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:

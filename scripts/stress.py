@@ -108,16 +108,26 @@ def scenes(quick):
         ("jitter_still", "still water jittered 0.2 dx", STILL,
          ["particles.jitter=0.2", "particles.seed=7"], short, math.sqrt(G * 1.0)),
     ]
-    # what the optional delta-SPH density diffusion (off by default, as in the paper) buys on
-    # the scenes where the paper's model is noisiest
-    delta = ["physics.density_diffusion=0.1"]
+    # What the default MLS filter buys (its rows run the paper as printed), and the
+    # alternative of DualSPHysics, delta-SPH density diffusion in place of the filter, on the
+    # scenes where the unfiltered model is noisiest.
+    paper = ["physics.density_filter=none"]
+    delta = paper + ["physics.density_diffusion=0.1"]
     out += [
-        ("dam5s_delta", "dam5s + delta-SPH 0.1", DAM, delta, 1.5 if quick else 5.0, 2 * SQRT_GH_DAM),
-        ("c_low_delta", "c_low + delta-SPH 0.1", DAM, ["fluid.c=22.1"] + delta, short,
+        ("still_paper", "still, no density filter (the paper as printed)", STILL, paper,
+         2.0 if quick else 10.0, math.sqrt(G * 1.0)),
+        ("dam5s_paper", "dam5s, no density filter", DAM, paper, 1.5 if quick else 5.0,
          2 * SQRT_GH_DAM),
-        ("gap_delta", "gap + delta-SPH 0.1", DAM.read_text() + GAP, delta, short, 2 * SQRT_GH_DAM),
-        ("still_delta", "still + delta-SPH 0.1", STILL, delta, 2.0 if quick else 10.0,
-         math.sqrt(G * 1.0)),
+        ("dx_a100_paper", "dx_a100, no density filter", DAM, paper + ["particles.dx=0.01"], short,
+         2 * SQRT_GH_DAM),
+        ("dam5s_delta", "dam5s, delta-SPH 0.1 instead of the filter", DAM, delta,
+         1.5 if quick else 5.0, 2 * SQRT_GH_DAM),
+        ("c_low_delta", "c_low, delta-SPH 0.1 instead of the filter", DAM, ["fluid.c=22.1"] + delta,
+         short, 2 * SQRT_GH_DAM),
+        ("gap_delta", "gap, delta-SPH 0.1 instead of the filter", DAM.read_text() + GAP, delta,
+         short, 2 * SQRT_GH_DAM),
+        ("still_delta", "still, delta-SPH 0.1 instead of the filter", STILL, delta,
+         2.0 if quick else 10.0, math.sqrt(G * 1.0)),
     ]
     return out
 
@@ -151,6 +161,7 @@ def run_scene(case_src, overrides, end_time, tmp: Path):
             "wall_s": wall, "particles": sim.n,
             "max_density_dev_pct": 100 * sim.stats.max_density_deviation,
             "crossed_walls": fluid_inside_walls(sim), "u_max": u_max,
+            "u_median_end": float(np.median(np.hypot(sim.vx[fluid], sim.vy[fluid]))),
             "mass_error": float(sim.mass[fluid].sum()) - mass0}
 
 
@@ -171,7 +182,7 @@ def main(argv=None):
                 continue
             r = run_scene(src, overrides, end, Path(tmp))
             r.update(scene=name, settings=settings, end_time=end, speed_bound=bound,
-                     u_over_bound=r["u_max"] / bound)
+                     u_over_bound=r["u_max"] / bound, median_over_bound=r["u_median_end"] / bound)
             rows.append(r)
             print(f"{name:13s} {r['outcome']:22s} {r['t_end']:6.2f} {r['steps']:7d} "
                   f"{r['wall_s']:7.1f} {r['max_density_dev_pct']:9.2f} {r['crossed_walls']:7d} "
@@ -182,7 +193,7 @@ def main(argv=None):
     out.mkdir(parents=True, exist_ok=True)
     cols = ["scene", "settings", "outcome", "end_time", "t_end", "steps", "wall_s", "particles",
             "max_density_dev_pct", "crossed_walls", "u_max", "speed_bound", "u_over_bound",
-            "mass_error", "message"]
+            "u_median_end", "median_over_bound", "mass_error", "message"]
     with open(out / "stress.csv", "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(cols)
@@ -192,13 +203,17 @@ def main(argv=None):
     cmd = "python scripts/stress.py " + " ".join(argv if argv is not None else sys.argv[1:])
     lines = ["# Stability suite", "", f"Command: `{cmd.strip()}` ({(time.time() - started) / 60:.0f} min). "
              f"Machine: {m['cpu']}, {m['cores']} cores. Speed bound: 2 sqrt(g H) (Ritter) for the "
-             "dam break and the paddle flume, sqrt(g H) for still water.", "",
-             "| scene | settings | outcome | t reached / end | steps | max density dev % | fluid inside walls | u_max / bound | mass error |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "dam break and the paddle flume, sqrt(g H) for still water. u_max is the largest "
+             "fluid speed over the run (sampled every 50 steps); the median is over the fluid at "
+             "the end. Physics: the default (the paper's terms and the MLS density filter "
+             "every 30 steps) unless the settings say otherwise.", "",
+             "| scene | settings | outcome | t reached / end | steps | max density dev % | fluid inside walls | u_max / bound | median u at the end / bound | mass error |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['scene']} | {r['settings']} | {r['outcome']} | {r['t_end']:.2f} / "
                      f"{r['end_time']:g} | {r['steps']} | {r['max_density_dev_pct']:.2f} | "
-                     f"{r['crossed_walls']} | {r['u_over_bound']:.2f} | {r['mass_error']:.1e} |")
+                     f"{r['crossed_walls']} | {r['u_over_bound']:.2f} | {r['median_over_bound']:.3f} | "
+                     f"{r['mass_error']:.1e} |")
     notes = [r for r in rows if r["message"]]
     if notes:
         lines += ["", "Messages:", ""] + [f"- {r['scene']}: {r['message'].splitlines()[0]}" for r in notes]

@@ -111,10 +111,12 @@ class Physics:
     density_diffusion: float = spec(0.0, "delta-SPH density diffusion coefficient (Molteni & "
                                     "Colagrossi 2009), beyond the paper; 0 is off, 0.1 is usual",
                                     "", ge=0.0, le=1.0)
-    density_filter: str = spec("shepard", "density re-initialisation every density_filter_every "
-                               "steps, beyond the paper's equations: shepard (SPHysics' "
-                               "zeroth-order filter; keeps still water still) or none (the paper "
-                               "as printed, whose acoustic noise grows)", choices=("none", "shepard"))
+    density_filter: str = spec("mls", "density re-initialisation every density_filter_every "
+                               "steps from the fluid neighbours, beyond the paper's equations "
+                               "(SPHysics' filters): mls (first order, keeps linear density "
+                               "fields such as the hydrostatic one and that under waves), "
+                               "shepard (zeroth order) or none (the paper as printed, whose "
+                               "acoustic noise grows)", choices=("mls", "shepard", "none"))
     density_filter_every: int = spec(30, "steps between density filter passes (SPHysics: 30)", "",
                                      ge=1, le=10000)
     tensile_correction: bool = spec(False, "Monaghan (2000) artificial pressure against particle "
@@ -132,7 +134,8 @@ class TimeStepping:
     cfl_viscous: float = spec(0.125, "Eq. 12 factor of h^2/nu", "", gt=0.0, le=1.0)
     iota: float = spec(0.005, "Eq. 12 factor of h_w/u_w for a moving wall", "", gt=0.0, le=1.0)
     verlet_euler_every: int = spec(40, "Verlet: an Euler step every N steps to keep the two "
-                                   "leapfrog chains together", "", ge=1, le=1000)
+                                   "leapfrog chains together; with a density filter on, the Euler "
+                                   "steps are taken at the filter passes instead", "", ge=1, le=1000)
 
 
 @dataclass(frozen=True)

@@ -1,21 +1,34 @@
-r"""Shepard density re-initialisation (beyond the paper; SPHysics' zeroth-order filter).
+r"""Density re-initialisation every N steps (beyond the paper; SPHysics' two filters).
 
-Every N steps each fluid particle's density is replaced by the Shepard-normalised kernel sum
+Both replace the density of each fluid particle by a kernel estimate from its fluid
+neighbours (itself included); wall and paddle densities are left to the continuity equation.
+
+**MLS** (first order, the default; Colagrossi & Landrini 2003, Dilts 1999): the kernel is
+corrected so that any linear density field is reproduced exactly,
+
+.. math::
+    \rho_a \leftarrow \sum_b m_b W^{MLS}_{ab}, \qquad
+    W^{MLS}_{ab} = (\beta_0 + \beta_1 x_{ab} + \beta_2 y_{ab}) W_{ab}, \qquad
+    \beta = A^{-1} e_1, \quad A = \sum_b V_b W_{ab} \tilde A_{ab},
+
+with :math:`\tilde A_{ab}` the outer product of (1, x_ab, y_ab) with itself: the hydrostatic
+gradient and the smooth pressure field under a wave are kept, also at the free surface where
+all neighbours lie below. Where A is nearly singular (a particle with too few neighbours, a
+splash) the Shepard value is used.
+
+**Shepard** (zeroth order):
 
 .. math::
     \rho_a \leftarrow \frac{\sum_b m_b W_{ab}}{\sum_b (m_b / \rho_b) W_{ab}},
 
-over all its neighbours (fluid, walls, paddle: the same particles the continuity sums see),
-itself included. The sum is a kernel-weighted average of the neighbours' densities, so a
-uniform density is kept exactly, the hydrostatic gradient is kept to O(h^2), and the
-particle-scale oscillations the undamped scheme grows from step to step are averaged away.
-The normalisation makes it exact near the free surface and the walls too, where the kernel is
-truncated. Wall and paddle densities are left to the continuity equation.
+a kernel-weighted average of the neighbours' densities: a uniform density is kept exactly, a
+gradient is biased where the neighbours are one-sided (the surface, the walls).
 
-Why it is needed: the paper's scheme has nothing that damps acoustic noise, and at the Eq. 12
-time step that noise grows by a little every step (``docs/physics.md``): still water at
-dx = 1/40 reached spurious speeds of 1.5 sqrt(g H) after 10 s. SPHysics, the code of the
-paper's lineage, offers this filter every ~30 steps for the same reason.
+Why: the paper's scheme has nothing that damps acoustic noise, and with the Verlet integrator
+it grows (``docs/physics.md``, "Long runs"): still water at dx = 1/40 churned at 1.5 sqrt(g H)
+after 10 s. Either filter every 30 steps keeps it still. Only fluid neighbours enter the sums:
+with the wall and paddle particles in them (their continuity densities, clamped at >= rho0,
+are not the fluid's) a coarse regular wave came out 23-33 % low instead of 17-20 %.
 """
 import math
 
@@ -43,6 +56,8 @@ def shepard_filter(x, y, rho, mass, h, kind, cell, start, index, ncx, ncy, reach
                 c = oy * ncx + ox
                 for k in range(start[c], start[c + 1]):
                     b = index[k]
+                    if kind[b] != FLUID:
+                        continue
                     hab = 0.5 * (h[a] + h[b])
                     r = math.sqrt((x[a] - x[b]) ** 2 + (y[a] - y[b]) ** 2)
                     if r < 2.0 * hab:
@@ -50,3 +65,73 @@ def shepard_filter(x, y, rho, mass, h, kind, cell, start, index, ncx, ncy, reach
                         num += w
                         den += w / rho[b]
         rho_out[a] = num / den  # den > 0: the particle itself is in the sum
+
+
+# det(A) of the moment matrix in units of h_a (so it is dimensionless): about 0.05 inside the
+# fluid at h = 1.3 dx, about 0.01 at a flat free surface; below this, fall back to Shepard.
+MLS_MIN_DET = 1e-4
+
+
+@njit(cache=True, parallel=True)
+def mls_filter(x, y, rho, mass, h, kind, cell, start, index, ncx, ncy, reach, rho_out):
+    """rho_out = the first-order MLS density of the fluid; other particles copy ``rho``. The
+    cell list must be current for (x, y)."""
+    for a in prange(x.shape[0]):
+        if kind[a] != FLUID:
+            rho_out[a] = rho[a]
+            continue
+        ca = cell[a]
+        cx, cy = ca % ncx, ca // ncx
+        ylo, yhi = max(cy - reach, 0), min(cy + reach + 1, ncy)
+        xlo, xhi = max(cx - reach, 0), min(cx + reach + 1, ncx)
+        inv_h = 1.0 / h[a]
+        # moments of V_b W_ab (1, X, Y) (1, X, Y)^T with X, Y = (x_a - x_b) / h_a
+        a00 = a01 = a02 = a11 = a12 = a22 = 0.0
+        num = 0.0
+        for oy in range(ylo, yhi):
+            for ox in range(xlo, xhi):
+                c = oy * ncx + ox
+                for k in range(start[c], start[c + 1]):
+                    b = index[k]
+                    if kind[b] != FLUID:
+                        continue
+                    hab = 0.5 * (h[a] + h[b])
+                    dx = x[a] - x[b]
+                    dy = y[a] - y[b]
+                    r = math.sqrt(dx * dx + dy * dy)
+                    if r < 2.0 * hab:
+                        w = mass[b] * kernel_w(r, hab)
+                        num += w
+                        vw = w / rho[b]
+                        X = dx * inv_h
+                        Y = dy * inv_h
+                        a00 += vw
+                        a01 += vw * X
+                        a02 += vw * Y
+                        a11 += vw * X * X
+                        a12 += vw * X * Y
+                        a22 += vw * Y * Y
+        # first column of A^-1 by cofactors
+        c0 = a11 * a22 - a12 * a12
+        c1 = a02 * a12 - a01 * a22
+        c2 = a01 * a12 - a02 * a11
+        det = a00 * c0 + a01 * c1 + a02 * c2
+        if det < MLS_MIN_DET:
+            rho_out[a] = num / a00  # Shepard: den = a00 > 0 (the particle itself is in it)
+            continue
+        b0, b1, b2 = c0 / det, c1 / det, c2 / det
+        total = 0.0
+        for oy in range(ylo, yhi):
+            for ox in range(xlo, xhi):
+                c = oy * ncx + ox
+                for k in range(start[c], start[c + 1]):
+                    b = index[k]
+                    if kind[b] != FLUID:
+                        continue
+                    hab = 0.5 * (h[a] + h[b])
+                    dx = x[a] - x[b]
+                    dy = y[a] - y[b]
+                    r = math.sqrt(dx * dx + dy * dy)
+                    if r < 2.0 * hab:
+                        total += mass[b] * kernel_w(r, hab) * (b0 + (b1 * dx + b2 * dy) * inv_h)
+        rho_out[a] = total

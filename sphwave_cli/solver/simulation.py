@@ -19,7 +19,7 @@ from sphwave_cli.setup.geometry import Scene
 from sphwave_cli.sph.eos import integer_gamma
 from sphwave_cli.sph.neighbours import CellGrid
 from sphwave_cli.solver import integrate
-from sphwave_cli.solver.density_filter import shepard_filter
+from sphwave_cli.solver.density_filter import mls_filter, shepard_filter
 from sphwave_cli.solver.rates import allocate_rates, compute_rates, pressure_terms, sps_stress
 from sphwave_cli.solver.timestep import time_step
 
@@ -38,7 +38,8 @@ class Physics:
     art: tuple[float, float] | None
     xsph_eps: float | None
     ddiff: float | None
-    filter_every: int  # Shepard density filter every this many steps; 0 is off
+    filter_every: int  # density filter every this many steps; 0 is off
+    density_filter: str  # none, shepard or mls
     tensile: bool
     sps: tuple[float, float] | None  # ((Cs dx)^2, CI dx^2)
     r0: float
@@ -54,7 +55,8 @@ class Physics:
             art=(ph.artificial_alpha, fl.c) if ph.artificial_alpha > 0.0 else None,
             xsph_eps=ph.xsph_eps if ph.xsph_eps > 0.0 else None,
             ddiff=ph.density_diffusion * scene.h_fluid * fl.c if ph.density_diffusion > 0.0 else None,
-            filter_every=ph.density_filter_every if ph.density_filter == "shepard" else 0,
+            filter_every=ph.density_filter_every if ph.density_filter != "none" else 0,
+            density_filter=ph.density_filter,
             tensile=ph.tensile_correction,
             sps=((ph.sps_cs * dx) ** 2, ph.sps_ci * dx * dx) if ph.sps else None,
             r0=scene.r0, D=scene.D, gravity=(float(fl.gravity[0]), float(fl.gravity[1])))
@@ -266,12 +268,13 @@ class Simulation:
         return x_new - self.paddle_x, float(self.paddle.velocity(t_new))
 
     def _filter_density(self):
-        """Shepard re-initialisation of the fluid density (physics.density_filter)."""
+        """Shepard or MLS re-initialisation of the fluid density (physics.density_filter)."""
         g = self.grid
         g.build(self.x, self.y)
         out = self.x_new  # scratch: the step overwrites it
-        shepard_filter(self.x, self.y, self.rho, self.mass, self.h, self.kind, g.cell, g.start,
-                       g.index, g.ncx, g.ncy, g.reach, out)
+        kernel = mls_filter if self.physics.density_filter == "mls" else shepard_filter
+        kernel(self.x, self.y, self.rho, self.mass, self.h, self.kind, g.cell, g.start,
+               g.index, g.ncx, g.ncy, g.reach, out)
         self.rho[:] = out
 
     def _step_verlet(self, end_time, euler):

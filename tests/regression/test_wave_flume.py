@@ -152,11 +152,11 @@ def test_no_particle_lost(coarse_wave):
 
 
 def test_regular_wave_period_and_height_at_the_gauges(coarse_wave):
-    """At dx = d/10 the wave has the paddle's period within 5 % and a height within 30 % of
+    """At dx = d/10 the wave has the paddle's period within 5 % and a height within 20 % of
     linear theory. The height bound is looser than the issue's 10 % (scripts/check_regular_
     wave.py) because at d/10 a wave 0.108 m high spans only about two particles: numerical
-    damping takes 10-25 % off it (measured -14 % at 1.5 m and -21 % at 2 m; at dx = d/20
-    -10 % and -15 % at 1.5 and 2.5 m, bench/regular_wave.md)."""
+    damping takes 5-15 % off it (measured -7 % at 1.5 m and -12 % at 2 m, periods within
+    2.2 %; at dx = d/25 -8 % and -12 % at 1.5 and 2.5 m, bench/regular_wave.md)."""
     path, out, _ = coarse_wave
     case = load_case(path)
     theory, rows = check.analyse(out, case)
@@ -170,7 +170,7 @@ def test_regular_wave_period_and_height_at_the_gauges(coarse_wave):
     for row in rows:
         assert row["waves"] >= 2, row
         assert abs(row["T_err_pct"]) < 5.0, row
-        assert abs(row["H_err_pct"]) < 30.0, row
+        assert abs(row["H_err_pct"]) < 20.0, row
 
 
 # ----------------------------------------------------------------------------- still surface
