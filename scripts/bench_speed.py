@@ -50,7 +50,8 @@ class Timers:
     PHASES = {"build": "neighbours", "pressure_terms": "eos", "sps_stress": "sps stress",
               "compute_rates": "pair loop", "verlet_update": "integrate",
               "symplectic_predict": "integrate", "symplectic_correct": "integrate",
-              "_resort": "neighbours"}
+              "_resort": "neighbours", "mls_filter": "density filter",
+              "shepard_filter": "density filter"}
 
     def __init__(self):
         self.seconds = {}
@@ -111,7 +112,8 @@ def bench_one(case_path, overrides, target_particles, threads, steps, warmup, wi
         sim.step()
     timers = Timers()
     originals = [(simmod, n, timers.wrap(simmod, n)) for n in ("pressure_terms", "sps_stress",
-                                                                "compute_rates")]
+                                                                "compute_rates", "mls_filter",
+                                                                "shepard_filter")]
     originals += [(simmod.integrate, n, timers.wrap(simmod.integrate, n))
                   for n in ("verlet_update", "symplectic_predict", "symplectic_correct")]
     originals += [(type(sim.grid), "build", timers.wrap(type(sim.grid), "build")),
@@ -164,9 +166,11 @@ def main(argv=None):
 
     sizes = [int(s) for s in args.sizes.split(",") if s] or [0]
     threads = [int(t) for t in args.threads.split(",")]
-    variants = [("all paper physics", [])]
+    variants = [("default: paper physics + MLS filter", [])]
     if args.physics_table:
-        variants += [("no SPS", ["physics.sps=false"]), ("no XSPH", ["physics.xsph_eps=0"]),
+        variants += [("no density filter (the paper)", ["physics.density_filter=none"]),
+                     ("Shepard filter", ["physics.density_filter=shepard"]),
+                     ("no SPS", ["physics.sps=false"]), ("no XSPH", ["physics.xsph_eps=0"]),
                      ("no laminar viscosity", ["physics.laminar_viscosity=false"]),
                      ("none of the three", ["physics.sps=false", "physics.xsph_eps=0",
                                             "physics.laminar_viscosity=false"])]

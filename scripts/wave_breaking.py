@@ -137,7 +137,7 @@ def report(a) -> str:
     groups.append(cur)
     lines.append(f"breaking episodes (snapshots with a breaking crest, gaps > 0.55 s split them): {len(groups)}")
     for g in groups:
-        e = [r for r in ev if g[0] - 1e-9 <= r[0] <= g[-1] + 1e-9]
+        e = [r for r in ev if g[0] <= round(r[0], 6) <= g[-1]]  # the times grouped, rounded
         xs = [r[1] for r in e]
         lines.append(f"  t = {g[0]:.2f}-{g[-1]:.2f} s: x = {min(xs):.2f}-{max(xs):.2f} m, "
                      f"still depth {min(r[4] for r in e):.3f}-{max(r[4] for r in e):.3f} m "

@@ -218,7 +218,9 @@ def test_irregular_case_is_the_papers_set_up():
     assert np.allclose(h[kinds != Kind.PADDLE], 1.3 * case.particles.dx)
     assert case.gauges.elevation_x == [7.0, 8.0, 9.0, 10.0]
     assert case.wavemaker.signal == "segments" and len(case.wavemaker.t_start) >= 3
-    assert case.physics.artificial_alpha == 0.0 and case.physics.density_diffusion == 0.0
+    # beyond the paper only delta-SPH, in place of the default density filter (the case says why)
+    assert case.physics.artificial_alpha == 0.0 and case.physics.density_diffusion == 0.1
+    assert case.physics.density_filter == "none"
     # the largest orbital / breaking speeds (~ celerity sqrt(g (d + H)) < 3 m/s) stay below c/10
     assert math.sqrt(9.81 * (scene.water_depth + 0.3)) < case.fluid.c / 10
     assert max_speed(signal, case.end_time) < 0.5
