@@ -241,20 +241,21 @@ def main(argv=None):
         w.writerow(columns)
         for r in rows + variants:
             w.writerow([r.get(c, "") for c in columns])
-    write_markdown(out / "accuracy.md", rows, variants, orders, argv, time.time() - started)
+    write_markdown(out / "accuracy.md", rows, variants, orders, argv, time.time() - started,
+                   args.threads)
     plot(out, rows)
     print(f"wrote {out / 'accuracy.md'}, accuracy.csv, accuracy_error_vs_time.png, accuracy_front.png")
     for k, v in orders.items():
         print(f"observed order, {k}: {v:.2f}")
 
 
-def write_markdown(path, rows, variants, orders, argv, seconds):
+def write_markdown(path, rows, variants, orders, argv, seconds, threads):
     m = machine()
     cmd = "python scripts/bench_accuracy.py " + " ".join(argv if argv is not None else sys.argv[1:])
     lines = [f"# Dam break: accuracy against run time", "",
              f"Command: `{cmd.strip()}` ({seconds / 60:.0f} min). Machine: {m['cpu']}, "
              f"{m['cores']} cores, Python {m['python']}, numba {m['numba']}. "
-             f"Runs to t = {END_TIME} s (t* = {END_TIME * math.sqrt(2 * G):.2f}), 2 threads. "
+             f"Runs to t = {END_TIME} s (t* = {END_TIME * math.sqrt(2 * G):.2f}), {threads} thread(s). "
              "Physics: the default, the paper's terms and the MLS density filter every 30 "
              "steps (the 'no density filter' rows are the paper as printed).", "",
              "| dx | particles | steps | wall s | M p-steps/s | front RMS | front max | front RMS, shifted (t* shift) | front RMS vs finest | H* RMS vs finest | max density dev % | energy lost % | hydrostatic err % | spurious u_max/sqrt(gH) |",
