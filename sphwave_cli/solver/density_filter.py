@@ -85,9 +85,11 @@ def mls_filter(x, y, rho, mass, h, kind, cell, start, index, ncx, ncy, reach, rh
         ylo, yhi = max(cy - reach, 0), min(cy + reach + 1, ncy)
         xlo, xhi = max(cx - reach, 0), min(cx + reach + 1, ncx)
         inv_h = 1.0 / h[a]
-        # moments of V_b W_ab (1, X, Y) (1, X, Y)^T with X, Y = (x_a - x_b) / h_a
+        # moments of V_b W_ab (1, X, Y) (1, X, Y)^T with X, Y = (x_a - x_b) / h_a, and the
+        # sums of m_b W_ab (1, X, Y): beta is constant over a's neighbours, so one pass gives
+        # sum_b m_b W_ab (b0 + b1 X + b2 Y) = b0 s0 + b1 sx + b2 sy
         a00 = a01 = a02 = a11 = a12 = a22 = 0.0
-        num = 0.0
+        s0 = sx = sy = 0.0
         for oy in range(ylo, yhi):
             for ox in range(xlo, xhi):
                 c = oy * ncx + ox
@@ -101,10 +103,12 @@ def mls_filter(x, y, rho, mass, h, kind, cell, start, index, ncx, ncy, reach, rh
                     r = math.sqrt(dx * dx + dy * dy)
                     if r < 2.0 * hab:
                         w = mass[b] * kernel_w(r, hab)
-                        num += w
-                        vw = w / rho[b]
                         X = dx * inv_h
                         Y = dy * inv_h
+                        s0 += w
+                        sx += w * X
+                        sy += w * Y
+                        vw = w / rho[b]
                         a00 += vw
                         a01 += vw * X
                         a02 += vw * Y
@@ -117,21 +121,6 @@ def mls_filter(x, y, rho, mass, h, kind, cell, start, index, ncx, ncy, reach, rh
         c2 = a01 * a12 - a02 * a11
         det = a00 * c0 + a01 * c1 + a02 * c2
         if det < MLS_MIN_DET:
-            rho_out[a] = num / a00  # Shepard: den = a00 > 0 (the particle itself is in it)
-            continue
-        b0, b1, b2 = c0 / det, c1 / det, c2 / det
-        total = 0.0
-        for oy in range(ylo, yhi):
-            for ox in range(xlo, xhi):
-                c = oy * ncx + ox
-                for k in range(start[c], start[c + 1]):
-                    b = index[k]
-                    if kind[b] != FLUID:
-                        continue
-                    hab = 0.5 * (h[a] + h[b])
-                    dx = x[a] - x[b]
-                    dy = y[a] - y[b]
-                    r = math.sqrt(dx * dx + dy * dy)
-                    if r < 2.0 * hab:
-                        total += mass[b] * kernel_w(r, hab) * (b0 + (b1 * dx + b2 * dy) * inv_h)
-        rho_out[a] = total
+            rho_out[a] = s0 / a00  # Shepard: a00 > 0 (the particle itself is in it)
+        else:
+            rho_out[a] = (c0 * s0 + c1 * sx + c2 * sy) / det
