@@ -122,7 +122,7 @@ def case_warnings(case: Case) -> list[str]:
                    "the paper's model as printed does not damp acoustic noise, which grows with "
                    "the number of steps (measured: the dam break gained 3 % of its energy in "
                    "16 800 steps and 16 % in 30 100; docs/physics.md); for long or fine runs "
-                   "keep the default physics.density_filter = \"shepard\"")
+                   "keep the default physics.density_filter = \"mls\"")
     return out
 
 

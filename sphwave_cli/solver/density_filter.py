@@ -67,8 +67,9 @@ def shepard_filter(x, y, rho, mass, h, kind, cell, start, index, ncx, ncy, reach
         rho_out[a] = num / den  # den > 0: the particle itself is in the sum
 
 
-# det(A) of the moment matrix in units of h_a (so it is dimensionless): about 0.05 inside the
-# fluid at h = 1.3 dx, about 0.01 at a flat free surface; below this, fall back to Shepard.
+# det(A) of the moment matrix in units of h_a (so it is dimensionless), on a lattice at
+# h = 1.3 dx: 0.099 inside the fluid, 0.021 at a flat free surface, 0.0042 in a corner of
+# fluid; below this, fall back to Shepard.
 MLS_MIN_DET = 1e-4
 
 
