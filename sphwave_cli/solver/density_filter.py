@@ -28,7 +28,7 @@ Why: the paper's scheme has nothing that damps acoustic noise, and with the Verl
 it grows (``docs/physics.md``, "Long runs"): still water at dx = 1/40 churned at 1.5 sqrt(g H)
 after 10 s. Either filter every 30 steps keeps it still. Only fluid neighbours enter the sums:
 with the wall and paddle particles in them (their continuity densities, clamped at >= rho0,
-are not the fluid's) a coarse regular wave came out 23-33 % low instead of 17-20 %.
+are not the fluid's) a coarse regular wave came out 23-38 % low instead of 17-21 %.
 """
 import math
 
