@@ -39,6 +39,45 @@ from sphwave_cli.sph.kernels import kernel_w
 FLUID = 0
 
 
+@njit(cache=True, inline="always")
+def _fluid_sums(a, x, y, rho, mass, h, kind, cell, start, index, ncx, ncy, reach):
+    """Over the fluid neighbours b of particle a (itself included), with X, Y = x_ab / h_a,
+    y_ab / h_a: the sums of m_b W_ab (1, X, Y) and the moments of V_b W_ab (1, X, Y) (1, X, Y)^T
+    (upper triangle). Both filters walk the neighbours here; after inlining, what a filter
+    does not use is not computed."""
+    ca = cell[a]
+    cx, cy = ca % ncx, ca // ncx
+    inv_h = 1.0 / h[a]
+    s0 = sx = sy = 0.0
+    a00 = a01 = a02 = a11 = a12 = a22 = 0.0
+    for oy in range(max(cy - reach, 0), min(cy + reach + 1, ncy)):
+        for ox in range(max(cx - reach, 0), min(cx + reach + 1, ncx)):
+            c = oy * ncx + ox
+            for k in range(start[c], start[c + 1]):
+                b = index[k]
+                if kind[b] != FLUID:
+                    continue
+                hab = 0.5 * (h[a] + h[b])
+                dx = x[a] - x[b]
+                dy = y[a] - y[b]
+                r = math.sqrt(dx * dx + dy * dy)
+                if r < 2.0 * hab:
+                    w = mass[b] * kernel_w(r, hab)
+                    X = dx * inv_h
+                    Y = dy * inv_h
+                    s0 += w
+                    sx += w * X
+                    sy += w * Y
+                    vw = w / rho[b]
+                    a00 += vw
+                    a01 += vw * X
+                    a02 += vw * Y
+                    a11 += vw * X * X
+                    a12 += vw * X * Y
+                    a22 += vw * Y * Y
+    return s0, sx, sy, a00, a01, a02, a11, a12, a22
+
+
 @njit(cache=True, parallel=True)
 def shepard_filter(x, y, rho, mass, h, kind, cell, start, index, ncx, ncy, reach, rho_out):
     """rho_out = the Shepard-filtered density of the fluid; other particles copy ``rho``.
@@ -47,24 +86,9 @@ def shepard_filter(x, y, rho, mass, h, kind, cell, start, index, ncx, ncy, reach
         if kind[a] != FLUID:
             rho_out[a] = rho[a]
             continue
-        ca = cell[a]
-        cx, cy = ca % ncx, ca // ncx
-        num = 0.0
-        den = 0.0
-        for oy in range(max(cy - reach, 0), min(cy + reach + 1, ncy)):
-            for ox in range(max(cx - reach, 0), min(cx + reach + 1, ncx)):
-                c = oy * ncx + ox
-                for k in range(start[c], start[c + 1]):
-                    b = index[k]
-                    if kind[b] != FLUID:
-                        continue
-                    hab = 0.5 * (h[a] + h[b])
-                    r = math.sqrt((x[a] - x[b]) ** 2 + (y[a] - y[b]) ** 2)
-                    if r < 2.0 * hab:
-                        w = mass[b] * kernel_w(r, hab)
-                        num += w
-                        den += w / rho[b]
-        rho_out[a] = num / den  # den > 0: the particle itself is in the sum
+        s0, _, _, a00, _, _, _, _, _ = _fluid_sums(a, x, y, rho, mass, h, kind, cell, start,
+                                                   index, ncx, ncy, reach)
+        rho_out[a] = s0 / a00  # a00 > 0: the particle itself is in the sum
 
 
 # det(A) of the moment matrix in units of h_a (so it is dimensionless), on a lattice at
@@ -81,41 +105,10 @@ def mls_filter(x, y, rho, mass, h, kind, cell, start, index, ncx, ncy, reach, rh
         if kind[a] != FLUID:
             rho_out[a] = rho[a]
             continue
-        ca = cell[a]
-        cx, cy = ca % ncx, ca // ncx
-        ylo, yhi = max(cy - reach, 0), min(cy + reach + 1, ncy)
-        xlo, xhi = max(cx - reach, 0), min(cx + reach + 1, ncx)
-        inv_h = 1.0 / h[a]
-        # moments of V_b W_ab (1, X, Y) (1, X, Y)^T with X, Y = (x_a - x_b) / h_a, and the
-        # sums of m_b W_ab (1, X, Y): beta is constant over a's neighbours, so one pass gives
+        # beta = A^-1 e1 is constant over a's neighbours, so
         # sum_b m_b W_ab (b0 + b1 X + b2 Y) = b0 s0 + b1 sx + b2 sy
-        a00 = a01 = a02 = a11 = a12 = a22 = 0.0
-        s0 = sx = sy = 0.0
-        for oy in range(ylo, yhi):
-            for ox in range(xlo, xhi):
-                c = oy * ncx + ox
-                for k in range(start[c], start[c + 1]):
-                    b = index[k]
-                    if kind[b] != FLUID:
-                        continue
-                    hab = 0.5 * (h[a] + h[b])
-                    dx = x[a] - x[b]
-                    dy = y[a] - y[b]
-                    r = math.sqrt(dx * dx + dy * dy)
-                    if r < 2.0 * hab:
-                        w = mass[b] * kernel_w(r, hab)
-                        X = dx * inv_h
-                        Y = dy * inv_h
-                        s0 += w
-                        sx += w * X
-                        sy += w * Y
-                        vw = w / rho[b]
-                        a00 += vw
-                        a01 += vw * X
-                        a02 += vw * Y
-                        a11 += vw * X * X
-                        a12 += vw * X * Y
-                        a22 += vw * Y * Y
+        s0, sx, sy, a00, a01, a02, a11, a12, a22 = _fluid_sums(a, x, y, rho, mass, h, kind, cell,
+                                                               start, index, ncx, ncy, reach)
         # first column of A^-1 by cofactors
         c0 = a11 * a22 - a12 * a12
         c1 = a02 * a12 - a01 * a22
