@@ -79,6 +79,11 @@ VARIANTS = {
     "w2_adami_fourtakas_lean": ("the wave model without SPS, XSPH and laminar viscosity",
                                 WAVE_MODEL + ["physics.sps=false", "physics.xsph_eps=0",
                                               "physics.laminar_viscosity=false"]),
+    "wave_pec": ("the wave model with the PEC integrator (one evaluation a step)",
+                 WAVE_MODEL + ["time.integrator=pec"]),
+    "wave_pec_lean": ("the wave model, PEC, without SPS, XSPH and laminar viscosity",
+                      WAVE_MODEL + ["time.integrator=pec", "physics.sps=false",
+                                    "physics.xsph_eps=0", "physics.laminar_viscosity=false"]),
 }
 
 

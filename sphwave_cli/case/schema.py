@@ -141,8 +141,10 @@ class Physics:
 
 @dataclass(frozen=True)
 class TimeStepping:
-    integrator: str = spec("verlet", "verlet (DualSPHysics, one force evaluation per step) or "
-                           "symplectic (position Verlet, two per step)", choices=("verlet", "symplectic"))
+    integrator: str = spec("verlet", "verlet (DualSPHysics, one force evaluation per step), "
+                           "symplectic (position Verlet, two per step) or pec (predictor-"
+                           "evaluate-corrector: the symplectic half steps, one evaluation per "
+                           "step)", choices=("verlet", "symplectic", "pec"))
     cfl_sound: float = spec(0.25, "Eq. 12 factor of h/c", "", gt=0.0, le=1.0)
     cfl_force: float = spec(0.25, "Eq. 12 factor of sqrt(h/|f|)", "", gt=0.0, le=1.0)
     cfl_viscous: float = spec(0.125, "Eq. 12 factor of h^2/nu", "", gt=0.0, le=1.0)

@@ -16,7 +16,9 @@ from the old state every step, forward Euler on the pair, is unconditionally uns
 acoustic modes: a still tank blows up within a few hundred steps.)
 
 The option ``symplectic`` is the position-Verlet scheme of DualSPHysics (Leimkuhler), second
-order and time-reversible, at two force evaluations per step.
+order and time-reversible, at two force evaluations per step. The option ``pec`` (predictor-
+evaluate-corrector, PySPH's ``PECIntegrator``) takes the same two half steps but predicts with
+the rates of the previous step's midpoint: one force evaluation per step.
 
 Wall particles keep their positions; their density is integrated like the fluid's and, by
 default, kept >= rho0 so a wall never pulls fluid in. Paddle particles are moved rigidly to the
@@ -120,12 +122,14 @@ def symplectic_predict(kind, x, y, vx, vy, rho, ax, ay, drho, xvx, xvy, dt, padd
 
 @njit(cache=True, parallel=True)
 def symplectic_correct(kind, x, y, vx, vy, rho, rho_half, ax, ay, drho, xvx, xvy, dt,
-                       paddle_dx, paddle_u, clamp_walls, rho0, bounds, max_dev,
+                       paddle_dx, paddle_u, clamp_walls, walls_from_half, rho0, bounds, max_dev,
                        x_new, y_new, vx_new, vy_new, rho_new):
     """Full step from the rates at t + dt/2: u^{n+1} = u^n + dt a^{n+1/2},
     x^{n+1} = x^n + dt (u^n + u^{n+1})/2 + XSPH, rho^{n+1} = rho^n (2 - e)/(2 + e) with
-    e = -dt D^{n+1/2} / rho^{n+1/2} (DualSPHysics). Returns the guard's count and the fluid's
-    density range and largest squared speed, as ``verlet_update``."""
+    e = -dt D^{n+1/2} / rho^{n+1/2} (DualSPHysics). ``walls_from_half``: walls whose state the
+    Adami extrapolation set at t + dt/2 keep that density (they have no continuity rate).
+    Returns the guard's count and the fluid's density range and largest squared speed, as
+    ``verlet_update``."""
     n_bad = 0
     rho_min = math.inf
     rho_max = 0.0
@@ -143,6 +147,8 @@ def symplectic_correct(kind, x, y, vx, vy, rho, rho_half, ax, ay, drho, xvx, xvy
             rho_max = max(rho_max, r)
             u2_max = max(u2_max, u * u + v * v)
         else:
+            if walls_from_half:
+                r = rho_half[i]
             if clamp_walls and r < rho0:
                 r = rho0
             x_new[i] = x[i] + (paddle_dx if k == Kind.PADDLE else 0.0)

@@ -37,7 +37,7 @@ class PairTerms:
 class Stepping:
     """Everything else a step needs."""
 
-    symplectic: bool
+    integrator: str  # verlet, symplectic or pec
     cfl_sound: float
     cfl_force: float
     cfl_viscous: float
@@ -77,7 +77,7 @@ def solver_settings(case: Case, derived: Derived) -> tuple[PairTerms, Stepping]:
         gravity=derived.gravity)
     filtered = ph.density_filter != "none"
     stepping = Stepping(
-        symplectic=ts.integrator == "symplectic", cfl_sound=ts.cfl_sound, cfl_force=ts.cfl_force,
+        integrator=ts.integrator, cfl_sound=ts.cfl_sound, cfl_force=ts.cfl_force,
         cfl_viscous=ts.cfl_viscous, iota=ts.iota, verlet_euler_every=ts.verlet_euler_every,
         density_filter=ph.density_filter if filtered else None,
         filter_every=ph.density_filter_every if filtered else 0,

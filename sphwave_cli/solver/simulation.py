@@ -21,17 +21,30 @@ from sphwave_cli.solver import integrate
 from sphwave_cli.solver.absorption import absorber_for
 from sphwave_cli.solver.damping import damping_zone
 from sphwave_cli.solver.density_filter import mls_filter, shepard_filter
-from sphwave_cli.solver.rates import allocate_rates, compute_rates, pressure_terms, sps_stress
+from sphwave_cli.solver.rates import (PairParticles, Terms, allocate_rates, compute_rates,
+                                      pair_grid, pressure_terms)
 from sphwave_cli.solver.settings import solver_settings
 from sphwave_cli.solver.timestep import time_step
 from sphwave_cli.solver.timing import NO_TIMER
-from sphwave_cli.solver.walls import extrapolate_wall_state
+from sphwave_cli.solver.walls import WallState, wall_pass
+from sphwave_cli.sph.artificial import Artificial
+from sphwave_cli.sph.eos import tait_pressure_array
+from sphwave_cli.sph.laminar import laminar
+from sphwave_cli.sph.neighbours import BandGrid
+from sphwave_cli.sph.pressure import Pressure
+from sphwave_cli.sph.sps import SPS, sps_stress
+from sphwave_cli.sph.tensile import Tensile
+from sphwave_cli.sph.terms import Off
+from sphwave_cli.sph.wall_models import AdamiFreeSlip, AdamiNoSlip, dynamic_walls
+from sphwave_cli.sph.xsph import XSPH
 
 # Re-sort particles by cell every this many steps so neighbours sit close in memory; in
 # between, the cell list (rebuilt every step) indexes them.
 RESORT_EVERY = 20
 # Cells of side h_max: 25 cells around a particle hold fewer candidates than 9 of side 2 h_max.
 CELL_REACH = 2
+# The rates PEC carries from one step to the next (permuted with the particles, checkpointed).
+PEC_RATES = ("drho", "ax", "ay", "xvx", "xvy")
 # Half-interval of the central difference that gives the paddle's acceleration from its exact
 # velocity (adami walls need it): the signals vary on 0.1 s scales, so the error is ~1e-6.
 PADDLE_ACCELERATION_DT = 1e-4
@@ -56,33 +69,44 @@ class Simulation:
         self.terms, self.stepping = solver_settings(case, scene.derived)
         self.kernel = self.terms.kernel
         p = scene.particles
-        self.n = len(p)
-        self.x, self.y = p.x.copy(), p.y.copy()
-        self.vx, self.vy, self.rho = p.vx.copy(), p.vy.copy(), p.rho.copy()
-        self.mass, self.h, self.kind, self.ids = p.mass.copy(), p.h.copy(), p.kind.copy(), p.ids.copy()
-        self.symplectic = self.stepping.symplectic
+        self.n = n = len(p)
+        # fluid first, then walls and paddle: the pair loop's cell lists index them apart
+        # (sph.neighbours.BandGrid); every re-sort keeps this split
+        first = np.argsort(p.kind != Kind.FLUID, kind="stable")
+        self.x, self.y = p.x[first], p.y[first]
+        self.vx, self.vy, self.rho = p.vx[first], p.vy[first], p.rho[first]
+        self.mass, self.h, self.kind, self.ids = (p.mass[first], p.h[first], p.kind[first],
+                                                  p.ids[first])
+        self.n_fluid = n_fluid = int(np.count_nonzero(self.kind == Kind.FLUID))
+        fluid_h = self.h[:n_fluid]
+        if n_fluid and not np.all(fluid_h == fluid_h[0]):
+            raise ValueError("every fluid particle must have the same smoothing length")
+        self.h_fluid = float(fluid_h[0]) if n_fluid else float(self.h.max(initial=0.0))
+        self.integrator = self.stepping.integrator
         n = self.n
         self.x_new, self.y_new = np.empty(n), np.empty(n)
-        if self.symplectic:
+        if self.integrator == "verlet":  # u^{n-1} and rho^{n-1}
+            self.vx_prev, self.vy_prev, self.rho_prev = self.vx.copy(), self.vy.copy(), self.rho.copy()
+        else:
             self.half = {k: np.empty(n) for k in ("x", "y", "vx", "vy", "rho")}
             self.vx_new, self.vy_new, self.rho_new = np.empty(n), np.empty(n), np.empty(n)
-        else:  # Verlet: u^{n-1} and rho^{n-1}
-            self.vx_prev, self.vy_prev, self.rho_prev = self.vx.copy(), self.vy.copy(), self.rho.copy()
         self.pressure, self.pterm, self.vol = np.empty(n), np.empty(n), np.empty(n)
         terms = self.terms
         self.tensile_r = np.zeros(n) if terms.tensile else None
         self.rates = allocate_rates(n)
-        self.sps_arrays = (np.zeros(n), np.zeros(n), np.zeros(n)) if terms.sps else None
-        self.velocity_gradient = tuple(np.zeros(n) for _ in range(4)) if terms.sps else None
+        # SPS: the stress (carried from one evaluation to the next) and the velocity gradient
+        self.sps_arrays = tuple(np.zeros(n) for _ in range(7)) if terms.sps else None
         self.nu_turb = np.zeros(n) if terms.sps else None
-        # adami walls: the velocity their no-slip viscous terms see (only solids' entries used)
         self.adami = terms.wall_model == "adami"
-        self.no_slip = (np.zeros(n), np.zeros(n)) if terms.no_slip else None
-        self.free_slip = True if self.adami and not terms.no_slip else None
-        self.solid_diffusion = True if self.adami else None
-        self.solids = np.flatnonzero(self.kind != Kind.FLUID)
-        # one smoothing length for all: the pair loop's kernel factors become constants
-        self.h_const = float(self.h[0]) if np.all(self.h == self.h[0]) else None
+        if not self.adami:
+            self.walls = dynamic_walls(*terms.repulsive)
+        elif terms.no_slip:  # the velocity the no-slip viscous terms see (solids' entries)
+            self.walls = AdamiNoSlip(np.zeros(n), np.zeros(n))
+        else:
+            self.walls = AdamiFreeSlip()
+        self.band_grid = BandGrid(scene.grid_bounds, 2.0 * scene.derived.h_max, n_fluid,
+                                  n - n_fluid, reach=CELL_REACH)
+        # the cell list of every particle together: gauges, probes and the density filter
         self.grid = CellGrid(scene.grid_bounds, 2.0 * scene.derived.h_max, n, reach=CELL_REACH)
         self._grid_is_current = False
         self.eos = self.stepping.eos
@@ -97,9 +121,26 @@ class Simulation:
         self.stop_request = None  # set (e.g. by a signal handler) to a reason to stop cleanly
         self.timer = NO_TIMER  # a solver.timing.PhaseTimer to time the phases of each step
         self.dt_limit = "sound"
+        # PEC: the rates of the last evaluation predict the next step (None: evaluate first)
+        self.last_rates = None
+        self.mu_max = 0.0
         fluid = self.kind == Kind.FLUID
         self._set_signal_speed(float(self.rho[fluid].max(initial=self.eos[0])),
                                float((self.vx[fluid] ** 2 + self.vy[fluid] ** 2).max(initial=0.0)))
+
+    def _pair_terms(self) -> Terms:
+        """The pair loop's terms as typed values (``Off()`` when off), on the current arrays."""
+        ph, n = self.terms, self.n
+        sps = Off() if self.sps_arrays is None else SPS(*self.sps_arrays)
+        return Terms(
+            pressure=Pressure(self.pterm),
+            laminar=laminar(ph.nu) if ph.nu is not None else Off(),
+            artificial=Artificial(ph.art[0] * ph.art[1]) if ph.art is not None else Off(),
+            tensile=Tensile(self.tensile_r, self.stepping.dx) if ph.tensile else Off(),
+            sps=sps,
+            xsph=XSPH(ph.xsph_eps) if ph.xsph_eps is not None else Off(),
+            diffusion=ph.diffusion if ph.diffusion is not None else Off(),
+            gx=ph.gravity[0], gy=ph.gravity[1])
 
     # ------------------------------------------------------------------ public
 
@@ -140,8 +181,8 @@ class Simulation:
         if every > 0 and self.step_count > 0 and self.step_count % every == 0:
             with self.timer.phase("density filter"):
                 self._filter_density()
-        if self.symplectic:
-            self._step_symplectic(end_time)
+        if self.integrator != "verlet":
+            self._step_midpoint(end_time)
         elif every > 0:
             # The filter changed rho^n but not rho^{n-1}: restart the leapfrog with an Euler step
             # then, and only then. An Euler step adds energy to an undamped oscillation; Euler
@@ -157,7 +198,7 @@ class Simulation:
 
     def _state_names(self):
         names = ["x", "y", "vx", "vy", "rho", "mass", "h", "kind", "ids"]
-        if not self.symplectic:
+        if self.integrator == "verlet":
             names += ["vx_prev", "vy_prev", "rho_prev"]
         return names
 
@@ -166,6 +207,10 @@ class Simulation:
         state = {name: getattr(self, name) for name in self._state_names()}
         if self.sps_arrays is not None:
             state.update(sps_xx=self.sps_arrays[0], sps_xy=self.sps_arrays[1], sps_yy=self.sps_arrays[2])
+        if self.last_rates is not None:  # PEC predicts the next step with them
+            state.update({f"rate_{k}": getattr(self.rates, k) for k in PEC_RATES})
+            state.update(rate_a_over_h=self.last_rates[0], rate_nu_t=self.last_rates[1],
+                         rate_mu_max=self.mu_max)
         s = self.stats
         state.update(t=self.t, step_count=self.step_count, paddle_x=self.paddle_x,
                      signal_speed=self.signal_speed, steps=s.steps, dt_min=s.dt_min,
@@ -184,6 +229,12 @@ class Simulation:
         if self.sps_arrays is not None:
             for a, key in zip(self.sps_arrays, ("sps_xx", "sps_xy", "sps_yy")):
                 a[:] = state[key]
+        self.last_rates = None
+        if "rate_a_over_h" in state:
+            for k in PEC_RATES:
+                getattr(self.rates, k)[:] = state[f"rate_{k}"]
+            self.last_rates = (float(state["rate_a_over_h"]), float(state["rate_nu_t"]))
+            self.mu_max = float(state["rate_mu_max"])
         self.t, self.step_count = float(state["t"]), int(state["step_count"])
         self.paddle_x, self.signal_speed = float(state["paddle_x"]), float(state["signal_speed"])
         s = self.stats
@@ -204,7 +255,7 @@ class Simulation:
     def pressure_now(self) -> np.ndarray:
         """Pressure of the current densities (the pair loop's copy is one step old)."""
         rho0, b, gamma, _ = self.eos
-        return b * ((self.rho / rho0) ** gamma - 1.0)
+        return tait_pressure_array(self.rho, rho0, b, gamma)
 
     def fields(self) -> dict:
         """Current state in creation order (``ids``), for output."""
@@ -219,42 +270,32 @@ class Simulation:
 
     def _evaluate(self, x, y, vx, vy, rho, t):
         """All rates at the given state (time t); returns max |a|/h and the largest SPS nu_t."""
-        g, timer = self.grid, self.timer
+        g, timer = self.band_grid, self.timer
         with timer.phase("neighbours"):
             g.build(x, y)
+        grid = pair_grid(g)
         rho0, b, gamma, gamma_int = self.eos
         with timer.phase("eos"):
             pressure_terms(rho, self.mass, rho0, b, gamma, gamma_int, self.pressure, self.pterm,
                            self.vol, self.tensile_r)
         ph = self.terms
-        if self.adami:
-            with timer.phase("walls"):
-                    extrapolate_wall_state(ph.kernel, self.solids, x, y, vx, vy, rho, self.h,
-                                       self.kind, self.pressure, g.cell, g.start, g.index, g.ncx,
-                                       g.ncy, g.reach,
-                                       ph.gravity[0], ph.gravity[1],
-                                       self._paddle_acceleration(t), rho0, b, 1.0 / gamma,
-                                       self.stepping.clamp_walls, self.mass, self.pterm, self.vol,
-                                       self.no_slip)
+        particles = PairParticles(x, y, vx, vy, rho, self.vol, self.mass, self.h, self.h_fluid)
         r = self.rates
-        tensile = (self.tensile_r, self.stepping.dx) if self.tensile_r is not None else None
+        with timer.phase("walls"):
+            state = WallState(self.kind, self.pressure, self.pterm, ph.gravity[0], ph.gravity[1],
+                              self._paddle_acceleration(t) if self.adami else 0.0, rho0, b,
+                              1.0 / gamma, self.stepping.clamp_walls)
+            wall_pass(ph.kernel, particles, grid, self.walls, state, r.drho)
+        terms = self._pair_terms()
         with timer.phase("pair loop"):
-            compute_rates(ph.kernel, x, y, vx, vy, rho, self.vol, self.mass, self.h, self.kind,
-                          self.pterm, g.cell, g.start, g.index, g.ncx, g.ncy, g.reach,
-                          self.h_const, ph.repulsive, self.no_slip, self.free_slip,
-                          self.solid_diffusion, ph.gravity[0],
-                          ph.gravity[1], ph.nu, ph.art, ph.xsph_eps, ph.diffusion, tensile,
-                          self.sps_arrays, self.velocity_gradient, r["drho"], r["ax"], r["ay"],
-                          r["xvx"], r["xvy"], r["a_over_h"], r["mu_max"])
+            compute_rates(ph.kernel, particles, grid, terms, self.walls, r)
         nu_t = 0.0
         if ph.sps is not None:
-            sxx, sxy, syy = self.sps_arrays
             with timer.phase("sps stress"):
-                sps_stress(rho, self.kind, self.velocity_gradient, ph.sps[0], ph.sps[1],
-                           sxx, sxy, syy, self.nu_turb)
+                sps_stress(rho, self.kind, terms.sps, ph.sps[0], ph.sps[1], self.nu_turb)
             nu_t = float(self.nu_turb.max())
-        self.mu_max = float(r["mu_max"].max())
-        return float(r["a_over_h"].max()), nu_t
+        self.mu_max = float(r.mu_max.max())
+        return float(r.a_over_h.max()), nu_t
 
     def _time_step(self, a_over_h, nu_t, end_time):
         ts = self.stepping
@@ -314,7 +355,7 @@ class Simulation:
         with self.timer.phase("integrate"):
             n_bad, rho_min, rho_max, u2_max = integrate.verlet_update(
                 self.kind, self.x, self.y, self.vx, self.vy, self.rho, self.vx_prev, self.vy_prev,
-                self.rho_prev, r["ax"], r["ay"], r["drho"], r["xvx"], r["xvy"], dt, euler,
+                self.rho_prev, r.ax, r.ay, r.drho, r.xvx, r.xvy, dt, euler,
                 paddle_dx, paddle_u, self.stepping.clamp_walls, self.eos[0], self.bounds,
                 self.stepping.max_density_deviation, self.x_new, self.y_new)
         if n_bad:
@@ -326,25 +367,40 @@ class Simulation:
         self.rho, self.rho_prev = self.rho_prev, self.rho
         self._advance_clock(dt, rho_min, rho_max, u2_max, paddle_dx)
 
-    def _step_symplectic(self, end_time):
-        a_over_h, nu_t = self._evaluate(self.x, self.y, self.vx, self.vy, self.rho, self.t)
+    def _step_midpoint(self, end_time):
+        """The symplectic scheme (two evaluations a step) or PEC (one).
+
+        Both predict half a step, evaluate the rates there and correct from them
+        (``integrate.symplectic_predict`` / ``symplectic_correct``). The symplectic scheme
+        predicts with rates evaluated at the start of the step; PEC (predictor-evaluate-
+        corrector, PySPH's default WCSPH integrator) with those of the previous step's midpoint,
+        half a step old, so it evaluates once a step. PEC damps the grid-scale checkerboard
+        mode that the Verlet leapfrog lets grow with the Wendland kernel and density diffusion
+        (docs/physics.md, "Integrators")."""
+        if self.integrator == "symplectic" or self.last_rates is None:
+            a_over_h, nu_t = self._evaluate(self.x, self.y, self.vx, self.vy, self.rho, self.t)
+        else:
+            a_over_h, nu_t = self.last_rates
         dt = self._time_step(a_over_h, nu_t, end_time)
         hf, r = self.half, self.rates
         clamp, rho0 = self.stepping.clamp_walls, self.eos[0]
         half_dx, half_u = self._paddle_motion(self.t + 0.5 * dt)
         with self.timer.phase("integrate"):
             integrate.symplectic_predict(self.kind, self.x, self.y, self.vx, self.vy, self.rho,
-                                         r["ax"], r["ay"], r["drho"], r["xvx"], r["xvy"], dt,
+                                         r.ax, r.ay, r.drho, r.xvx, r.xvy, dt,
                                          half_dx, half_u, clamp, rho0, hf["x"], hf["y"], hf["vx"],
                                          hf["vy"], hf["rho"])
-        self._evaluate(hf["x"], hf["y"], hf["vx"], hf["vy"], hf["rho"], self.t + 0.5 * dt)
+        half_rates = self._evaluate(hf["x"], hf["y"], hf["vx"], hf["vy"], hf["rho"],
+                                    self.t + 0.5 * dt)
+        if self.integrator == "pec":
+            self.last_rates = half_rates
         paddle_dx, paddle_u = self._paddle_motion(self.t + dt)
         with self.timer.phase("integrate"):
             n_bad, rho_min, rho_max, u2_max = integrate.symplectic_correct(
-                self.kind, self.x, self.y, self.vx, self.vy, self.rho, hf["rho"], r["ax"], r["ay"],
-                r["drho"], r["xvx"], r["xvy"], dt, paddle_dx, paddle_u, clamp, rho0, self.bounds,
-                self.stepping.max_density_deviation, self.x_new, self.y_new, self.vx_new,
-                self.vy_new, self.rho_new)
+                self.kind, self.x, self.y, self.vx, self.vy, self.rho, hf["rho"], r.ax, r.ay,
+                r.drho, r.xvx, r.xvy, dt, paddle_dx, paddle_u, clamp, self.adami, rho0,
+                self.bounds, self.stepping.max_density_deviation, self.x_new, self.y_new,
+                self.vx_new, self.vy_new, self.rho_new)
         if n_bad:
             self._fail(dt, self.x_new, self.y_new, self.vx_new, self.vy_new, self.rho_new)
         self.x, self.x_new = self.x_new, self.x
@@ -378,14 +434,18 @@ class Simulation:
         self.signal_speed = c_local + math.sqrt(u2_max)
 
     def _resort(self):
-        """Permute every per-particle array into cell order (memory locality)."""
-        self.grid.build(self.x, self.y)
-        order = self.grid.index.copy()
+        """Permute every per-particle array into the pair loop's cell order, fluid first
+        (memory locality), the cells numbered along the side the fluid spans most now."""
+        self.band_grid.orient(self.x, self.y)
+        self.band_grid.build(self.x, self.y)
+        order = self.band_grid.order()
         for name in self._state_names():
             setattr(self, name, np.ascontiguousarray(getattr(self, name)[order]))
         if self.sps_arrays is not None:  # the stress carries over to the next evaluation
             self.sps_arrays = tuple(np.ascontiguousarray(a[order]) for a in self.sps_arrays)
-        self.solids = np.flatnonzero(self.kind != Kind.FLUID)
+        if self.last_rates is not None:  # and so do the rates PEC predicts with
+            self.rates = self.rates._replace(
+                **{k: np.ascontiguousarray(getattr(self.rates, k)[order]) for k in PEC_RATES})
 
     def _fail(self, dt, x, y, vx, vy, rho):
         """Raise a NumericalFailure naming the first offending particle (state n is intact)."""

@@ -20,72 +20,108 @@ Why this wall model rather than mDBC (English et al. 2021): it needs no wall nor
 ghost nodes, so the corners (the paddle on the floor, the toe of a beach where a sloping
 polyline meets the floor) need no special treatment; the extrapolation is one gather pass over
 the wall particles' fluid neighbours, O(N_wall) work a step.
+
+The same gather gives dynamic walls (the paper's) their density by continuity,
+:math:`d\rho_w/dt = \sum_f m_f\, \mathbf u_{wf}\cdot\nabla_w W_{wf}`: the pair loop
+(``solver.rates``) writes only to fluid particles. Both visit fluid candidates only
+(``sph.neighbours.BandGrid``), test r^2 against the support before any square root, and a wall
+particle with no fluid in reach costs its stencil's range look-ups and nothing else.
 """
 import math
+from typing import NamedTuple
 
 from numba import njit, prange
 
 from sphwave_cli.particles import Kind
-from sphwave_cli.sph.kernels import kernel_w
+from sphwave_cli.sph.kernels import shape_f, shape_w
+from sphwave_cli.sph.wall_models import extrapolated, mirrors_velocity, store_wall_velocity
+
+
+class WallState(NamedTuple):
+    """What the Adami extrapolation reads besides the particles, and the arrays it writes."""
+
+    kind: object  # the particle kinds (the paddle has its own acceleration)
+    pressure: object  # fluid: the EOS pressure (in); walls: the extrapolated one (out)
+    pterm: object  # out for walls: P / rho^2
+    gx: float
+    gy: float
+    paddle_ax: float  # the paddle's imposed acceleration, m/s^2
+    rho0: float
+    tait_b: float
+    inv_gamma: float
+    clamp: bool  # keep p_w >= 0 (walls never pull the fluid in)
 
 
 @njit(cache=True, parallel=True, error_model="numpy", fastmath=True)
-def extrapolate_wall_state(kernel, solids, x, y, vx, vy, rho, h, kind, pressure, cell, start,
-                           index, ncx, ncy, reach, gx, gy, paddle_ax, rho0, tait_b, inv_gamma,
-                           clamp, mass, pterm, vol, no_slip):
-    """For each solid particle ``solids[s]``: pressure, density, P/rho^2 and volume from its
-    fluid neighbours (the arrays are overwritten in place for the solids only), and, when
-    ``no_slip`` is not None, the mirrored velocity into its two arrays. ``pressure`` must hold
-    the fluid's EOS pressure. ``clamp``: keep p_w >= 0 (walls never pull the fluid in)."""
-    for s in prange(solids.shape[0]):
-        w = solids[s]
-        xw, yw = x[w], y[w]
-        ax_w = paddle_ax if kind[w] == Kind.PADDLE else 0.0
-        c = cell[w]
-        cx, cy = c % ncx, c // ncx
-        sum_w = 0.0
-        sum_pw = 0.0
-        sum_rx = 0.0
-        sum_ry = 0.0
-        sum_u = 0.0
-        sum_v = 0.0
-        for oy in range(max(cy - reach, 0), min(cy + reach + 1, ncy)):
-            for ox in range(max(cx - reach, 0), min(cx + reach + 1, ncx)):
-                cc = oy * ncx + ox
-                for k in range(start[cc], start[cc + 1]):
-                    f = index[k]
-                    if kind[f] != Kind.FLUID:
-                        continue
-                    dx = xw - x[f]
-                    dy = yw - y[f]
-                    hwf = 0.5 * (h[w] + h[f])
-                    r = math.sqrt(dx * dx + dy * dy)
-                    if r >= 2.0 * hwf:
-                        continue
-                    wgt = kernel_w(kernel, r, hwf)
-                    sum_w += wgt
-                    sum_pw += pressure[f] * wgt
-                    rw = rho[f] * wgt
-                    sum_rx += rw * dx
-                    sum_ry += rw * dy
-                    if no_slip is not None:
-                        sum_u += vx[f] * wgt
-                        sum_v += vy[f] * wgt
-        if sum_w > 0.0:
-            p = (sum_pw + (gx - ax_w) * sum_rx + gy * sum_ry) / sum_w
-        else:
-            p = 0.0
-        if clamp and p < 0.0:
-            p = 0.0
-        r_w = rho0 * (1.0 + p / tait_b) ** inv_gamma
-        rho[w] = r_w
-        pressure[w] = p
-        pterm[w] = p / (r_w * r_w)
-        vol[w] = mass[w] / r_w
-        if no_slip is not None:
-            if sum_w > 0.0:
-                no_slip[0][w] = 2.0 * vx[w] - sum_u / sum_w
-                no_slip[1][w] = 2.0 * vy[w] - sum_v / sum_w
+def wall_pass(kernel, particles, grid, walls, state, drho):
+    """For every wall and paddle particle: with Adami walls, pressure, density, P/rho^2 and
+    volume from its fluid neighbours (the particle arrays are overwritten for the solids only)
+    and, for no slip, the mirrored velocity into the wall model's arrays; with dynamic walls,
+    its continuity rate into ``drho``."""
+    # the body is a function of its own: numba loses writes made to a tuple's arrays directly
+    # in (or inlined into) a parallel loop's body
+    for s in prange(particles.x.shape[0] - grid.n_fluid):
+        _wall_particle(grid.n_fluid + s, s, kernel, particles, grid, walls, state, drho)
+
+
+@njit(cache=True, error_model="numpy", fastmath=True)
+def _wall_particle(w, s, kernel, particles, grid, walls, state, drho):
+    """Wall particle w (solid cell list entry s): see ``wall_pass``."""
+    P = particles
+    x, y, vx, vy, rho, h = P.x, P.y, P.vx, P.vy, P.rho, P.h
+    f_start, f_index = grid.fluid_start, grid.fluid_index
+    n_a, n_b, reach = grid.n_a, grid.n_b, grid.reach
+    sigma = kernel.sigma
+    c = grid.solid_cell[s]
+    ca, cb = c // n_b, c % n_b
+    b0, b1 = max(cb - reach, 0), min(cb + reach, n_b - 1)
+    xw, yw, hw = x[w], y[w], h[w]
+    sum_w = 0.0
+    sum_pw = 0.0
+    sum_rx = 0.0
+    sum_ry = 0.0
+    sum_u = 0.0
+    sum_v = 0.0
+    d_rho = 0.0
+    for oa in range(max(ca - reach, 0), min(ca + reach + 1, n_a)):
+        for k in range(f_start[oa * n_b + b0], f_start[oa * n_b + b1 + 1]):
+            f = f_index[k]
+            dx = xw - x[f]
+            dy = yw - y[f]
+            r2 = dx * dx + dy * dy
+            hwf = 0.5 * (hw + h[f])
+            if r2 >= 4.0 * hwf * hwf:
+                continue
+            inv_h = 1.0 / hwf
+            q = math.sqrt(r2) * inv_h
+            if extrapolated(walls):
+                wgt = sigma * inv_h * inv_h * shape_w(kernel, q)
+                sum_w += wgt
+                sum_pw += state.pressure[f] * wgt
+                rw = rho[f] * wgt
+                sum_rx += rw * dx
+                sum_ry += rw * dy
+                if mirrors_velocity(walls):
+                    sum_u += vx[f] * wgt
+                    sum_v += vy[f] * wgt
             else:
-                no_slip[0][w] = vx[w]
-                no_slip[1][w] = vy[w]
+                grad = sigma * inv_h * inv_h * inv_h * inv_h * shape_f(kernel, q)
+                d_rho += P.mass[f] * ((vx[w] - vx[f]) * dx + (vy[w] - vy[f]) * dy) * grad
+    if extrapolated(walls):
+        ax_w = state.paddle_ax if state.kind[w] == Kind.PADDLE else 0.0
+        p = 0.0
+        if sum_w > 0.0:
+            p = (sum_pw + (state.gx - ax_w) * sum_rx + state.gy * sum_ry) / sum_w
+        if state.clamp and p < 0.0:
+            p = 0.0
+        r_w = state.rho0 * (1.0 + p / state.tait_b) ** state.inv_gamma
+        rho[w] = r_w
+        state.pressure[w] = p
+        state.pterm[w] = p / (r_w * r_w)
+        P.vol[w] = P.mass[w] / r_w
+        if sum_w > 0.0:
+            store_wall_velocity(walls, w, 2.0 * vx[w] - sum_u / sum_w, 2.0 * vy[w] - sum_v / sum_w)
+        else:
+            store_wall_velocity(walls, w, vx[w], vy[w])
+    else:
+        drho[w] = d_rho

@@ -24,6 +24,8 @@ from typing import NamedTuple
 from numba import njit
 from numba.extending import overload
 
+from sphwave_cli.sph.terms import Off, instance_of
+
 
 class MolteniColagrossi(NamedTuple):
     delta_hc: float  # delta h c, m^2/s
@@ -61,8 +63,10 @@ def pair_diffusion(form, rho_a, rho_b, dx, dy):
     return _FORMS[type(form)](form, rho_a, rho_b, dx, dy)
 
 
-@overload(pair_diffusion)
+@overload(pair_diffusion, inline="always")
 def _pair_diffusion_jit(form, rho_a, rho_b, dx, dy):
+    if instance_of(form, Off):
+        return lambda form, rho_a, rho_b, dx, dy: 0.0
     psi = _FORMS.get(getattr(form, "instance_class", None))
     if psi is None:
         return None

@@ -25,6 +25,11 @@ def tait_pressure(rho, rho0, b, gamma, gamma_int):
     return b * (power - 1.0)
 
 
+def tait_pressure_array(rho, rho0, b, gamma):
+    """P of every density of an array (numpy: output and set-up, not the time loop)."""
+    return b * ((np.asarray(rho, float) / rho0) ** gamma - 1.0)
+
+
 def tait_density(pressure, rho0, c, gamma):
     """rho(P), the inverse of ``tait_pressure`` (numpy, used at set-up)."""
     return rho0 * (1.0 + gamma * np.asarray(pressure, float) / (rho0 * c * c)) ** (1.0 / gamma)

@@ -82,3 +82,68 @@ def neighbour_pairs_cells(x, y, radius, xmin, ymin, size, ncx, ncy, reach, start
                     if j > i and (x[i] - x[j]) ** 2 + (y[i] - y[j]) ** 2 < r2max:
                         out.append((i, j))
     return out
+
+
+class BandGrid:
+    """The pair loop's cells: fluid and solid particles in two cell lists over one grid, the
+    cells numbered band-major along the side of the domain that the fluid spans most.
+
+    The solver keeps the fluid particles first (ids 0 .. n_fluid - 1) and the solids after
+    them, so the fluid list indexes particles directly and the solid list by ``n_fluid + k``.
+    With cells numbered ``a * n_b + b``, a along the chosen side, the pair loop's stripes of
+    ``reach`` cells across the domain are contiguous runs of the sorted index, and a flume
+    (long in x) gets as many stripes as it has cells along its length, not its depth: the
+    stripes are what threads share, so this is what lets the work scale with the thread count.
+    ``orient`` picks the side from where the fluid is (a dam-break column is tall before it
+    falls and long after), never from the thread count, so the sums stay the same bit for bit
+    whatever the threads. The pair loop never walks a solid-solid candidate, and a wall
+    particle's gather of its fluid neighbours sees fluid candidates only.
+    """
+
+    def __init__(self, bounds, support, n_fluid, n_solid, reach=1, along_x=None):
+        self.bounds = tuple(float(b) for b in bounds)
+        self.n_fluid, self.n_solid = int(n_fluid), int(n_solid)
+        xmin, xmax, ymin, ymax = self.bounds
+        # CellGrid numbers cells row-major, y the slow index: hand it (b, a) coordinates
+        self._grids = {}
+        for ax in (True, False):
+            swapped = (ymin, ymax, xmin, xmax) if ax else (xmin, xmax, ymin, ymax)
+            self._grids[ax] = (CellGrid(swapped, support, max(self.n_fluid, 1), reach),
+                               CellGrid(swapped, support, max(self.n_solid, 1), reach))
+        self.stripe = float(support)  # a stripe is ``reach`` cells of side support / reach
+        self.fixed = along_x
+        self._set_axis((xmax - xmin) >= (ymax - ymin) if along_x is None else bool(along_x))
+
+    def _set_axis(self, along_x):
+        self.along_x = along_x
+        self.fluid, self.solid = self._grids[along_x]
+        self.reach = self.fluid.reach
+        self.n_a, self.n_b = self.fluid.ncy, self.fluid.ncx
+
+    def orient(self, x, y):
+        """Number the cells along the side on which the fluid covers more stripes (x on a
+        tie), unless the axis was fixed at construction."""
+        nf = self.n_fluid
+        if self.fixed is not None or nf == 0:
+            return
+        xmin, _, ymin, _ = self.bounds
+        along_x = (np.unique(((x[:nf] - xmin) // self.stripe).astype(np.int64)).size
+                   >= np.unique(((y[:nf] - ymin) // self.stripe).astype(np.int64)).size)
+        self._set_axis(bool(along_x))
+
+    def build(self, x, y):
+        nf = self.n_fluid
+        a, b = (x, y) if self.along_x else (y, x)
+        if nf:
+            self.fluid.build(b[:nf], a[:nf])
+        else:
+            self.fluid.start[:] = 0
+        if self.n_solid:
+            self.solid.build(b[nf:], a[nf:])
+        else:
+            self.solid.start[:] = 0
+
+    def order(self):
+        """The permutation that puts the particles in this grid's cell order, fluid first."""
+        nf = self.n_fluid
+        return np.concatenate([self.fluid.index[:nf], nf + self.solid.index[:self.n_solid]])

@@ -151,7 +151,7 @@ def test_the_damping_zone_takes_the_energy_out_of_moving_water():
         sim = Simulation(case, scene)
         fluid = sim.kind == Kind.FLUID
         sim.vx[fluid] = 0.1
-        if not sim.symplectic:
+        if sim.integrator == "verlet":
             sim.vx_prev[fluid] = 0.1
         for _ in range(100):
             sim.step()

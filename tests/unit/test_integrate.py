@@ -111,7 +111,7 @@ def test_symplectic_predictor_and_corrector(state):
     new = {k: np.empty(3) for k in ("x", "y", "vx", "vy", "rho")}
     n_bad, rho_min, rho_max, u2_max = symplectic_correct(
         s["kind"], s["x"], s["y"], s["vx"], s["vy"], s["rho"], half["rho"], s["ax"], s["ay"],
-        s["drho"], s["xvx"], s["xvy"], DT, PADDLE_DX, PADDLE_U, True, RHO0, BOUNDS, 0.3,
+        s["drho"], s["xvx"], s["xvy"], DT, PADDLE_DX, PADDLE_U, True, False, RHO0, BOUNDS, 0.3,
         new["x"], new["y"], new["vx"], new["vy"], new["rho"])
     u = s["vx"][0] + DT * s["ax"][0]
     v = s["vy"][0] + DT * s["ay"][0]
@@ -123,3 +123,21 @@ def test_symplectic_predictor_and_corrector(state):
     assert new["x"][2] == pytest.approx(s["x"][2] + PADDLE_DX, rel=1e-15) and new["vx"][2] == PADDLE_U
     assert n_bad == 0 and rho_min == rho_max == new["rho"][0]
     assert u2_max == pytest.approx(u * u + v * v, rel=1e-14)
+
+
+def test_extrapolated_walls_keep_their_midpoint_density(state):
+    """Adami walls have no continuity rate: the corrector gives them the density the wall pass
+    set at the midpoint (clamped to rho0 if asked), and leaves the fluid's update alone."""
+    s = state
+    half_rho = np.array([1001.0, 1003.5, 999.0])
+    new = {k: np.empty(3) for k in ("x", "y", "vx", "vy", "rho")}
+    args = (s["kind"], s["x"], s["y"], s["vx"], s["vy"], s["rho"], half_rho, s["ax"], s["ay"],
+            s["drho"], s["xvx"], s["xvy"], DT, PADDLE_DX, PADDLE_U)
+    symplectic_correct(*args, False, True, RHO0, BOUNDS, 0.3, new["x"], new["y"], new["vx"],
+                       new["vy"], new["rho"])
+    e = -DT * s["drho"][0] / half_rho[0]
+    assert new["rho"][0] == pytest.approx(s["rho"][0] * (2 - e) / (2 + e), rel=1e-15)
+    assert (new["rho"][1], new["rho"][2]) == (1003.5, 999.0)
+    symplectic_correct(*args, True, True, RHO0, BOUNDS, 0.3, new["x"], new["y"], new["vx"],
+                       new["vy"], new["rho"])
+    assert (new["rho"][1], new["rho"][2]) == (1003.5, RHO0)

@@ -1,20 +1,23 @@
 """Physics switches: the case's values reach the pair loop as the paper's numbers, and a term
 that is off is compiled out, not multiplied by zero or ignored.
 
-``compute_rates`` takes each optional term as ``None`` (off) or its coefficients; numba
-compiles one specialisation per combination of ``None`` and non-``None`` arguments and prunes
-the ``if term is not None`` branches of the ``None`` ones. The tests check the three links of
-that chain: a switched-off case passes ``None`` (not 0.0), the dispatcher holds a specialisation
-whose argument type is ``none`` for it, and that specialisation computes exactly what the term
-with its coefficient set to zero computes (the term is absent, nothing else changes).
+``compute_rates`` takes each term as a typed value (``sph.terms``), ``Off()`` when off; numba
+compiles one specialisation per combination of term types, and every per-pair function of
+``Off`` is a constant zero that the compiler folds away. The tests check the links of that
+chain: a switched-off case passes ``Off()`` (not a zero coefficient), the dispatcher holds a
+specialisation whose term type is ``Off`` for it, that specialisation computes exactly what the
+term with its coefficient set to zero computes (the term is absent, nothing else changes), and
+its compiled code is smaller than the one with the term on (the term's code is gone).
 """
 import inspect
 
+import numba
 import numpy as np
 import pytest
 from numba import types
 
 from conftest import CASES, lattice
+from pairloop import pair_rates
 from sphwave_cli.case import load_case
 from sphwave_cli.case.derived import Derived
 from sphwave_cli.setup.geometry import build_scene
@@ -23,13 +26,12 @@ from sphwave_cli.solver.settings import solver_settings
 from sphwave_cli.solver.simulation import Simulation
 from sphwave_cli.sph.diffusion import MolteniColagrossi
 from sphwave_cli.sph.kernels import CubicSpline
-from sphwave_cli.sph.neighbours import CellGrid
+from sphwave_cli.sph.terms import Off
+from sphwave_cli.sph.wall_models import DynamicWalls
 
 COARSE = CASES / "dambreak_coarse.toml"
 PARAMS = list(inspect.signature(rates.compute_rates.py_func).parameters)
-OPTIONAL = ("nu", "art", "xsph_eps", "diffusion", "tensile", "sps", "grad")
-# with the default dynamic walls, the adami-only arguments are always compiled out
-ADAMI_ONLY = ("no_slip", "free_slip", "solid_diffusion")
+OPTIONAL = ("laminar", "artificial", "xsph", "diffusion", "tensile", "sps")
 ALL_OFF = ["physics.laminar_viscosity=false", "physics.sps=false", "physics.xsph_eps=0",
            "physics.artificial_alpha=0", "physics.density_diffusion=0",
            "physics.tensile_correction=false"]
@@ -82,19 +84,19 @@ def _first_pair_loop_call(monkeypatch, overrides):
 @pytest.mark.parametrize("overrides, off", [(ALL_OFF, True), (ALL_ON, False)], ids=["off", "on"])
 def test_switched_off_terms_get_a_specialisation_of_their_own(monkeypatch, overrides, off):
     args = _first_pair_loop_call(monkeypatch, overrides)
-    assert len(args) == len(PARAMS)
+    assert PARAMS == ["kernel", "particles", "grid", "terms", "walls", "out"]
+    terms = args[PARAMS.index("terms")]
     for name in OPTIONAL:
-        assert (args[PARAMS.index(name)] is None) == off, name
-    for name in ADAMI_ONLY:
-        assert args[PARAMS.index(name)] is None, name
+        assert isinstance(getattr(terms, name), Off) == off, name
+    assert isinstance(args[PARAMS.index("walls")], DynamicWalls)  # the case's walls
     # the dispatcher compiled (or loaded) a specialisation for exactly these argument types,
-    # with the type `none` where a term is off: its branches are pruned at compile time
+    # with the type of Off where a term is off
     sig = tuple(rates.compute_rates.typeof_pyval(a) for a in args)
     assert sig in rates.compute_rates.signatures
+    term_types = sig[PARAMS.index("terms")].types
+    off_type = rates.compute_rates.typeof_pyval(Off())
     for name in OPTIONAL:
-        assert (sig[PARAMS.index(name)] == types.none) == off, name
-    for name in ADAMI_ONLY:
-        assert sig[PARAMS.index(name)] == types.none, name
+        assert (term_types[rates.Terms._fields.index(name)] == off_type) == off, name
 
 
 DX, H, RHO0 = 0.01, 0.013, 1000.0
@@ -118,19 +120,11 @@ def _rates(cloud, nu=None, art=None, xsph=None, ddiff=None, tensile=None, sps=No
     stress arrays, with the velocity gradient accumulated alongside)."""
     x, y, vx, vy, rho, kind, pterm = cloud
     n = len(x)
-    mass = np.full(n, RHO0 * DX * DX)
-    h = np.full(n, H)
-    grid = CellGrid((x.min() - 3 * H, x.max() + 3 * H, y.min() - 3 * H, y.max() + 3 * H), 2 * H, n)
-    grid.build(x, y)
-    r = rates.allocate_rates(n)
-    grad = tuple(np.zeros(n) for _ in range(4)) if sps is not None else None
     diffusion = None if ddiff is None else MolteniColagrossi(ddiff)
-    rates.compute_rates(CubicSpline(), x, y, vx, vy, rho, mass / rho, mass, h, kind, pterm,
-                        grid.cell, grid.start, grid.index, grid.ncx, grid.ncy, grid.reach, H,
-                        (DX, 5.0), None, None, None, 0.0, -9.81, nu, art, xsph, diffusion,
-                        tensile, sps, grad, r["drho"], r["ax"], r["ay"], r["xvx"], r["xvy"],
-                        r["a_over_h"], r["mu_max"])
-    return r
+    return pair_rates(CubicSpline(), x, y, vx, vy, rho, kind, pterm, np.full(n, H),
+                      np.full(n, RHO0 * DX * DX), nu=nu, art=art, xsph=xsph,
+                      diffusion=diffusion, tensile=tensile, stress=sps, repulsive=(DX, 5.0),
+                      gravity=(0.0, -9.81))
 
 
 @pytest.mark.parametrize("term", ["nu", "art", "xsph", "ddiff", "tensile", "sps"])
@@ -152,3 +146,40 @@ def test_a_term_that_is_off_computes_what_its_zero_coefficient_does(cloud, term)
         np.testing.assert_allclose(zeroed[key], off[key], rtol=0, atol=1e-12 * scale, err_msg=key)
         changed |= np.abs(on[key] - off[key]).max() > 1e-6 * scale
     assert changed, f"{term}: the non-zero term changed nothing"
+
+
+def _float_ops(overrides):
+    """Floating-point instructions in the optimised code of the stripe loop that the coarse
+    case with ``overrides`` compiles (a proxy for the work per pair)."""
+    import re
+    case = load_case(COARSE, overrides)
+    sim = Simulation(case, build_scene(case))
+    sim.step()
+    terms = sim._pair_terms()
+    particles = rates.PairParticles(sim.x, sim.y, sim.vx, sim.vy, sim.rho, sim.vol, sim.mass,
+                                    sim.h, sim.h_fluid)
+    sig = tuple(rates._stripe_pairs.typeof_pyval(a) for a in (
+        sim.kernel, particles, rates.pair_grid(sim.band_grid), terms.pressure, terms.laminar,
+        terms.artificial, terms.tensile, terms.sps, terms.xsph, terms.diffusion, sim.walls,
+        sim.rates, 0, 0))
+    # a fresh, uncached compilation of the same function (numba cannot inspect cached code)
+    fresh = numba.njit(error_model="numpy", fastmath=True)(rates._stripe_pairs.py_func)
+    fresh.compile(sig)
+    return len(re.findall(r"= (?:fadd|fsub|fmul|fdiv)(?: fast)? ", fresh.inspect_llvm(sig)))
+
+
+OPTIONS = {"laminar": "physics.laminar_viscosity=true", "sps": "physics.sps=true",
+           "xsph": "physics.xsph_eps=0.03", "artificial": "physics.artificial_alpha=0.05",
+           "diffusion": "physics.density_diffusion=0.1",
+           "tensile": "physics.tensile_correction=true"}
+
+
+def test_an_off_term_leaves_no_code_behind():
+    """With every term off, the compiled stripe loop does less floating-point work than with
+    any single term on: an ``Off()`` term's code is not there at all (it is not computed and
+    then multiplied by zero, which would leave its instructions in place)."""
+    base = ALL_OFF + ["physics.density_filter='none'"]
+    off = _float_ops(base)
+    for name, switch in OPTIONS.items():
+        on = _float_ops(base + [switch])
+        assert on > off, f"{name}: {on} floating-point instructions on, {off} off"

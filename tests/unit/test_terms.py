@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 
 from conftest import lattice
-from sphwave_cli.solver.rates import allocate_rates, compute_rates, sps_stress
+from pairloop import pair_rates
 from sphwave_cli.solver.timestep import time_step
 from sphwave_cli.sph.diffusion import Fourtakas, MolteniColagrossi
 from sphwave_cli.sph.kernels import CubicSpline, WendlandC2
-from sphwave_cli.sph.neighbours import CellGrid
+from sphwave_cli.sph.sps import SPS, sps_stress
 
 KERNELS = {"cubic": CubicSpline(), "wendland": WendlandC2()}
 
@@ -19,45 +19,32 @@ RHO0 = 1000.0
 
 
 def evaluate(x, y, vx, vy, rho=None, kind=None, pterm=None, h=None, nu=None, art=None,
-             xsph=None, ddiff=None, sps=None, r0=DX, D=0.0, gravity=(0.0, 0.0), const_h=True,
-             reach=1, mass=None, tensile=None, kernel=CubicSpline(), no_slip=None,
-             free_slip=None, repulsive=True):
+             xsph=None, ddiff=None, sps=None, r0=DX, D=0.0, gravity=(0.0, 0.0), reach=1,
+             mass=None, tensile=None, kernel=CubicSpline(), no_slip=None, free_slip=None,
+             repulsive=True):
     """The pair loop on a cloud; ``ddiff``: a number (Molteni-Colagrossi delta h c) or a
-    ``sph.diffusion`` form; ``repulsive``: False for no Eq. 14 force (adami walls)."""
+    ``sph.diffusion`` form; ``repulsive``: False for Adami walls (no Eq. 14 force), with
+    ``no_slip`` the solids' mirrored velocity or ``free_slip``."""
     n = len(x)
     rho = np.full(n, RHO0) if rho is None else np.asarray(rho, float)
     kind = np.zeros(n, np.int64) if kind is None else np.asarray(kind, np.int64)
     pterm = np.zeros(n) if pterm is None else np.asarray(pterm, float)
     h = np.full(n, H) if h is None else np.asarray(h, float)
     mass = np.full(n, RHO0 * DX * DX) if mass is None else np.asarray(mass, float)
-    vol = mass / rho
-    x, y, vx, vy = (np.ascontiguousarray(a, float) for a in (x, y, vx, vy))
-    pad = 3 * h.max()
-    grid = CellGrid((x.min() - pad, x.max() + pad, y.min() - pad, y.max() + pad), 2 * h.max(), n,
-                    reach=reach)
-    grid.build(x, y)
-    r = allocate_rates(n)
-    h_const = float(h[0]) if np.all(h == h[0]) and const_h else None
-
     diffusion = MolteniColagrossi(float(ddiff)) if isinstance(ddiff, (int, float)) else ddiff
-
-    def rates(sps_arrays, grad):
-        compute_rates(kernel, x, y, vx, vy, rho, vol, mass, h, kind, pterm, grid.cell, grid.start,
-                      grid.index, grid.ncx, grid.ncy, grid.reach, h_const,
-                      (r0, D) if repulsive else None, no_slip, free_slip,
-                      None if repulsive else True, gravity[0], gravity[1],
-                      nu, art, xsph, diffusion, tensile, sps_arrays, grad, r["drho"], r["ax"],
-                      r["ay"], r["xvx"], r["xvy"], r["a_over_h"], r["mu_max"])
-
+    walls = "dynamic" if repulsive else ("free_slip" if free_slip else "no_slip")
+    opts = dict(nu=nu, art=art, xsph=xsph, diffusion=diffusion, tensile=tensile, walls=walls,
+                repulsive=(r0, D), no_slip=no_slip, gravity=gravity, reach=reach)
+    args = (kernel, x, y, vx, vy, rho, kind, pterm, h, mass)
     if sps is None:
-        rates(None, None)
+        r = pair_rates(*args, **opts)
     else:  # as the solver does: gradient from one evaluation, stress used by the next
-        grad = tuple(np.zeros(n) for _ in range(4))
-        stress = (np.zeros(n), np.zeros(n), np.zeros(n))
+        first = pair_rates(*args, stress=tuple(np.zeros(n) for _ in range(3)), **opts)
+        stress = tuple(np.zeros(n) for _ in range(3))
         nu_turb = np.zeros(n)
-        rates(stress, grad)
-        sps_stress(rho, kind, grad, sps[0], sps[1], *stress, nu_turb)
-        rates(stress, grad)
+        grad = SPS(*stress, *(first[f"grad{k}"] for k in range(4)))
+        sps_stress(rho, kind, grad, sps[0], sps[1], nu_turb)
+        r = pair_rates(*args, stress=stress, **opts)
         r["stress"], r["nu_turb"] = stress, nu_turb
     r["mass"] = mass
     return r
@@ -334,21 +321,6 @@ def test_fourtakas_diffusion_ignores_the_hydrostatic_gradient(block):
     np.testing.assert_allclose(on_hydro, alone, rtol=0, atol=1e-2 * np.abs(alone).max())
 
 
-def test_variable_h_path_matches_the_constant_h_path():
-    """The per-pair h_ab branch (used with a paddle's own h) gives the constant-h result."""
-    rng = np.random.default_rng(4)
-    x, y = lattice(12, 12, DX)
-    x, y = x + rng.normal(0, 0.05 * DX, x.size), y + rng.normal(0, 0.05 * DX, x.size)
-    vx, vy = rng.normal(0, 0.3, x.size), rng.normal(0, 0.3, x.size)
-    pterm = rng.uniform(0, 10.0, x.size) / RHO0 ** 2
-    kind = (rng.uniform(size=x.size) < 0.2).astype(np.int64)
-    opts = dict(pterm=pterm, kind=kind, nu=1e-3, xsph=0.03, D=10.0, sps=((0.12 * DX) ** 2, 0.0066 * DX ** 2))
-    a = evaluate(x, y, vx, vy, **opts)
-    b = evaluate(x, y, vx, vy, const_h=False, **opts)
-    for key in ("drho", "ax", "ay", "xvx", "xvy", "mu_max"):
-        np.testing.assert_allclose(a[key], b[key], rtol=1e-9, atol=1e-12)
-
-
 def _shapes(kernel, q):
     """(W h^2, F h^4) of each kernel written out here, independent of sph.kernels: the cubic
     spline (Monaghan 1992, sigma = 10 / 7 pi) and the Wendland C2 (sigma = 7 / 4 pi)."""
@@ -392,6 +364,8 @@ def reference_rates(x, y, vx, vy, rho, kind, pterm, h, mass, nu, art, xsph, diff
     mj, volj, rhoj = mass[None, :], (mass / rho)[None, :], rho[None, :]
     inv = 1.0 / (r2 + 0.01 * hij ** 2)
     drho = (mj * udx * f).sum(1)
+    if repulsive is None:  # Adami walls: the wall pass sets their density, no continuity
+        drho = np.where(fluid, drho, 0.0)
     coef = -mj * (pterm[:, None] + pterm[None, :]) * f
     coef += np.where(viscous, mj * 16 * nu / (rho[:, None] + rhoj) * (du_v * dx + dv_v * dy)
                      * inv * f, 0.0)
@@ -473,39 +447,29 @@ def _variant(mixed_cloud, name):
     return x, y, vx, vy, stress, o
 
 
-def _rates_with_stress(x, y, vx, vy, stress, opts, reach):
+def _rates_with_stress(x, y, vx, vy, stress, opts, reach, along_x=None):
     """One evaluation with a given SPS stress (and the velocity gradient it accumulates)."""
-    n = len(x)
     o = dict(opts)
-    rho, kind, pterm, h, mass = (np.asarray(o.pop(k), float) for k in ("rho", "kind", "pterm", "h", "mass"))
-    kind = kind.astype(np.int64)
-    pad = 3 * h.max()
-    grid = CellGrid((x.min() - pad, x.max() + pad, y.min() - pad, y.max() + pad), 2 * h.max(), n,
-                    reach=reach)
-    grid.build(x, y)
-    r = allocate_rates(n)
-    grad = tuple(np.zeros(n) for _ in range(4))
     d = o["diffusion"]
     diffusion = MolteniColagrossi(d[1]) if d[0] == "molteni" else Fourtakas(*d[1:])
-    compute_rates(KERNELS[o["kernel"]], x, y, vx, vy, rho, mass / rho, mass, h, kind, pterm,
-                  grid.cell, grid.start, grid.index, grid.ncx, grid.ncy, grid.reach, None,
-                  o["repulsive"], o["no_slip"], True if o["free_slip"] else None,
-                  None if o["repulsive"] else True, 0.0, 0.0,
-                  o["nu"], o["art"], o["xsph"], diffusion, o["tensile"],
-                  tuple(a.copy() for a in stress), grad,
-                  r["drho"], r["ax"], r["ay"], r["xvx"], r["xvy"], r["a_over_h"], r["mu_max"])
-    r.update({f"grad{k}": g for k, g in enumerate(grad)})
-    return r
+    walls = ("dynamic" if o["repulsive"] is not None
+             else "free_slip" if o["free_slip"] else "no_slip")
+    return pair_rates(KERNELS[o["kernel"]], x, y, vx, vy, o["rho"], o["kind"], o["pterm"],
+                      o["h"], o["mass"], nu=o["nu"], art=o["art"], xsph=o["xsph"],
+                      diffusion=diffusion, tensile=o["tensile"],
+                      stress=tuple(a.copy() for a in stress), walls=walls,
+                      repulsive=o["repulsive"] or (0.0, 0.0), no_slip=o["no_slip"],
+                      reach=reach, along_x=along_x)
 
 
 @pytest.mark.parametrize("variant", list(VARIANTS))
-@pytest.mark.parametrize("reach", [1, 2, 3])
-def test_half_stencil_loop_matches_the_all_pairs_sums(mixed_cloud, reach, variant):
-    """Each pair visited once and given to both particles (striped rows, any cell reach) gives
-    the sums of the definition over every pair, for every term and every kind of pair, with
-    each kernel, wall model and diffusion form."""
+@pytest.mark.parametrize("reach, along_x", [(1, True), (2, True), (3, True), (2, False)])
+def test_half_stencil_loop_matches_the_all_pairs_sums(mixed_cloud, reach, along_x, variant):
+    """Fluid pairs visited once and given to both particles, walls gathered by the fluid (any
+    cell reach, stripes along x or along y) give the sums of the definition over every pair,
+    for every term and every kind of pair, with each kernel, wall model and diffusion form."""
     x, y, vx, vy, stress, opts = _variant(mixed_cloud, variant)
-    got = _rates_with_stress(x, y, vx, vy, stress, opts, reach)
+    got = _rates_with_stress(x, y, vx, vy, stress, opts, reach, along_x)
     ref = reference_rates(x, y, vx, vy, opts["rho"], opts["kind"], opts["pterm"], opts["h"],
                           opts["mass"], opts["nu"], opts["art"], opts["xsph"], opts["diffusion"],
                           stress, opts["repulsive"], opts["tensile"], opts["kernel"],
@@ -513,6 +477,8 @@ def test_half_stencil_loop_matches_the_all_pairs_sums(mixed_cloud, reach, varian
     fluid = opts["kind"] == 0
     for key, want in ref.items():
         have = np.where(fluid, got[key], 0.0) if key != "drho" else got[key]
+        if key == "mu_max":  # only the largest over all pairs is a quantity (rates.Rates)
+            have, want = have.max(), want.max()
         np.testing.assert_allclose(have, want, rtol=1e-9, atol=1e-12 * np.abs(want).max(), err_msg=key)
     assert np.all(got["ax"][~fluid] == 0.0) and np.all(got["xvx"][~fluid] == 0.0)
 

@@ -5,10 +5,9 @@ import numpy as np
 import pytest
 
 from conftest import lattice
-from sphwave_cli.solver.walls import extrapolate_wall_state
+from pairloop import extrapolated_walls
 from sphwave_cli.sph.eos import tait_pressure
 from sphwave_cli.sph.kernels import CubicSpline, WendlandC2
-from sphwave_cli.sph.neighbours import CellGrid
 
 DX = 0.01
 RHO0 = 1000.0
@@ -35,19 +34,12 @@ def extrapolate(kernel, x, y, kind, h, pressure, rho, vx=None, vy=None, gravity=
     n = x.size
     vx = np.zeros(n) if vx is None else vx
     vy = np.zeros(n) if vy is None else vy
-    pad = 3 * h.max()
-    grid = CellGrid((x.min() - pad, x.max() + pad, y.min() - pad, y.max() + pad), 2 * h.max(), n,
-                    reach=2)
-    grid.build(x, y)
     mass = np.full(n, RHO0 * DX * DX)
-    rho, pressure = rho.copy(), pressure.copy()
-    pterm, vol = np.zeros(n), np.zeros(n)
-    ns = (np.zeros(n), np.zeros(n)) if no_slip else None
-    solids = np.flatnonzero(kind != 0)
-    extrapolate_wall_state(kernel, solids, x, y, vx, vy, rho, h, kind, pressure, grid.cell,
-                           grid.start, grid.index, grid.ncx, grid.ncy, grid.reach, gravity[0],
-                           gravity[1], paddle_ax, RHO0, B, 1.0 / 7.0, clamp, mass, pterm, vol, ns)
-    return dict(rho=rho, p=pressure, pterm=pterm, vol=vol, mass=mass, no_slip=ns, solids=solids)
+    out = extrapolated_walls(kernel, x, y, vx, vy, rho, kind, pressure, h, mass, gravity=gravity,
+                             paddle_ax=paddle_ax, rho0=RHO0, tait_b=B, inv_gamma=1.0 / 7.0,
+                             clamp=clamp, no_slip=no_slip)
+    out.update(mass=mass, solids=np.flatnonzero(kind != 0))
+    return out
 
 
 @pytest.mark.parametrize("name", list(KERNELS))

@@ -1,0 +1,116 @@
+"""Run the solver's pair loop (and its wall pass) on a cloud of particles given in any order.
+
+The solver keeps fluid particles first and the walls after them (``sph.neighbours.BandGrid``);
+these helpers sort a test's cloud the same way, call the loop with its typed terms, and return
+every output in the cloud's own order, so tests can place particles as they like.
+"""
+import numpy as np
+
+from sphwave_cli.solver.rates import PairParticles, Terms, allocate_rates, compute_rates, pair_grid
+from sphwave_cli.solver.walls import WallState, wall_pass
+from sphwave_cli.sph.artificial import Artificial
+from sphwave_cli.sph.laminar import laminar
+from sphwave_cli.sph.neighbours import BandGrid
+from sphwave_cli.sph.pressure import Pressure
+from sphwave_cli.sph.sps import SPS
+from sphwave_cli.sph.tensile import Tensile
+from sphwave_cli.sph.terms import Off
+from sphwave_cli.sph.wall_models import AdamiFreeSlip, AdamiNoSlip, DynamicWalls
+from sphwave_cli.sph.xsph import XSPH
+
+OUTPUTS = ("drho", "ax", "ay", "xvx", "xvy", "a_over_h", "mu_max")
+
+
+def fluid_first(kind):
+    """The permutation that puts fluid particles first (stable), and its inverse."""
+    order = np.argsort(np.asarray(kind) != 0, kind="stable")
+    inverse = np.empty_like(order)
+    inverse[order] = np.arange(order.size)
+    return order, inverse
+
+
+def band_grid(x, y, kind, h, reach, along_x=None):
+    """A BandGrid over the (fluid-first) cloud, padded by 3 h, built."""
+    n_fluid = int(np.count_nonzero(kind == 0))
+    pad = 3 * h.max()
+    grid = BandGrid((x.min() - pad, x.max() + pad, y.min() - pad, y.max() + pad), 2 * h.max(),
+                    n_fluid, x.size - n_fluid, reach=reach, along_x=along_x)
+    grid.build(x, y)
+    return grid
+
+
+def pair_rates(kernel, x, y, vx, vy, rho, kind, pterm, h, mass, *, nu=None, art=None,
+               xsph=None, diffusion=None, tensile=None, stress=None, walls="dynamic",
+               repulsive=(0.01, 0.0), no_slip=None, gravity=(0.0, 0.0), reach=1,
+               along_x=None):
+    """One evaluation of the pair loop. ``art``: (alpha, c); ``tensile``: (R per particle, dp);
+    ``stress``: None (SPS off) or the three SPS stress arrays (the velocity gradient the loop
+    accumulates comes back as grad0..grad3); ``walls``: 'dynamic' (with ``repulsive`` = (r0, D)
+    and the walls' continuity), 'no_slip' (``no_slip`` = the velocity the viscous terms see
+    for each solid) or 'free_slip'. Returns a dict of arrays in the cloud's order."""
+    kind = np.asarray(kind, np.int64)
+    order, inverse = fluid_first(kind)
+
+    def sorted_(a):
+        return np.ascontiguousarray(np.asarray(a, float)[order])
+
+    x, y, vx, vy, rho, pterm, h, mass = map(sorted_, (x, y, vx, vy, rho, pterm, h, mass))
+    kind = kind[order]
+    n = x.size
+    fluid_h = h[kind == 0]
+    assert np.all(fluid_h == fluid_h[0]), "the fluid shares one h"
+    vol = mass / rho
+    grid = band_grid(x, y, kind, h, reach, along_x)
+    out = allocate_rates(n)
+    sps = Off() if stress is None else SPS(*(sorted_(a) for a in stress),
+                                           *(np.zeros(n) for _ in range(4)))
+    terms = Terms(
+        pressure=Pressure(pterm),
+        laminar=laminar(nu) if nu is not None else Off(),
+        artificial=Artificial(art[0] * art[1]) if art is not None else Off(),
+        tensile=Tensile(sorted_(tensile[0]), tensile[1]) if tensile is not None else Off(),
+        sps=sps, xsph=XSPH(xsph) if xsph is not None else Off(),
+        diffusion=diffusion if diffusion is not None else Off(),
+        gx=float(gravity[0]), gy=float(gravity[1]))
+    if walls == "dynamic":
+        model = DynamicWalls(repulsive[0] ** 2, repulsive[1])
+    elif walls == "no_slip":
+        model = AdamiNoSlip(sorted_(no_slip[0]), sorted_(no_slip[1]))
+    else:
+        model = AdamiFreeSlip()
+    particles = PairParticles(x, y, vx, vy, rho, vol, mass, h, float(fluid_h[0]))
+    g = pair_grid(grid)
+    if walls == "dynamic":  # the walls' continuity (Adami walls: the test gives their state)
+        state = WallState(kind, np.zeros(n), pterm, 0.0, 0.0, 0.0, 1000.0, 1.0, 1.0, False)
+        wall_pass(kernel, particles, g, model, state, out.drho)
+    compute_rates(kernel, particles, g, terms, model, out)
+    result = {name: getattr(out, name)[inverse] for name in OUTPUTS}
+    if stress is not None:
+        for k, name in enumerate(("dudx", "dudy", "dvdx", "dvdy")):
+            result[f"grad{k}"] = getattr(sps, name)[inverse]
+    return result
+
+
+def extrapolated_walls(kernel, x, y, vx, vy, rho, kind, pressure, h, mass, *, gravity, paddle_ax,
+                       rho0, tait_b, inv_gamma, clamp, no_slip=True, reach=2):
+    """The Adami wall pass on a cloud: returns rho, p, pterm, vol (and the no-slip velocity)
+    in the cloud's order; fluid entries as given."""
+    kind = np.asarray(kind, np.int64)
+    order, inverse = fluid_first(kind)
+
+    def sorted_(a):
+        return np.ascontiguousarray(np.asarray(a, float)[order])
+
+    x, y, vx, vy, rho, pressure, h, mass = map(sorted_, (x, y, vx, vy, rho, pressure, h, mass))
+    kind = kind[order]
+    n = x.size
+    grid = band_grid(x, y, kind, h, reach)
+    pterm, vol = np.zeros(n), np.zeros(n)
+    model = AdamiNoSlip(np.zeros(n), np.zeros(n)) if no_slip else AdamiFreeSlip()
+    particles = PairParticles(x, y, vx, vy, rho, vol, mass, h, float(h[kind == 0][0]))
+    state = WallState(kind, pressure, pterm, float(gravity[0]), float(gravity[1]),
+                      float(paddle_ax), rho0, tait_b, inv_gamma, clamp)
+    wall_pass(kernel, particles, pair_grid(grid), model, state, np.zeros(n))
+    out = dict(rho=rho[inverse], p=pressure[inverse], pterm=pterm[inverse], vol=vol[inverse])
+    out["no_slip"] = (model.u[inverse], model.v[inverse]) if no_slip else None
+    return out
