@@ -46,13 +46,13 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 
-from sphwave_cli.analysis import (FRONT_T_STAR_MAX, convergence_order, curve_error,  # noqa: E402
+from sphwave_cli.analysis import (FRONT_T_STAR_MAX, convergence_order, curve_error,
                                   experiment_front,
                                   dam_break_dimensionless, mechanical_energy)
-from sphwave_cli.machine import machine  # noqa: E402
-from sphwave_cli.output.gauges import read_gauge_csv  # noqa: E402
-from sphwave_cli.sweep import SweepCase, batch  # noqa: E402
-from sphwave_cli.sweep.results import final_state, front_errors  # noqa: E402
+from sphwave_cli.machine import machine
+from sphwave_cli.output.run_folder import read_gauge_csv, read_summary
+from sphwave_cli.sweep import SweepCase, batch
+from sphwave_cli.sweep.results import final_state, front_errors
 
 G = 9.81
 END_TIME = 0.75  # t* = 3.32: past the experiment's last front point
@@ -145,9 +145,7 @@ def still_row(case: SweepCase, record: dict) -> dict:
 
 
 def _summary(folder: Path) -> dict:
-    import json
-
-    return json.loads((folder / "summary.json").read_text())
+    return read_summary(folder, strict=True)
 
 
 def run_all(cases, work, args, name):

@@ -26,9 +26,8 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
 
-from sphwave_cli.machine import machine  # noqa: E402
+from sphwave_cli.machine import machine
 
 
 def count_pairs(sim) -> int:

@@ -36,8 +36,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
-from sphwave_cli.machine import machine  # noqa: E402
-from sphwave_cli.sweep import Sweep, SweepCase, Where, assign_names, run_sweep  # noqa: E402
+from sphwave_cli.machine import machine
+from sphwave_cli.sweep import Sweep, SweepCase, Where, assign_names, run_sweep
 
 COARSE = ROOT / "cases" / "dambreak_coarse.toml"
 TIMING_COLUMNS = {"wall_s", "particle_steps_per_s"}

@@ -49,17 +49,16 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
 
-import tomli_w  # noqa: E402
+import tomli_w
 
-from sphwave_cli.case import case_from_dict, load_case  # noqa: E402
-from sphwave_cli.case.load import apply_override  # noqa: E402
-from sphwave_cli.errors import SphwaveError  # noqa: E402
-from sphwave_cli.impact import (first_impact_peak, lobovsky_h300, moving_average,  # noqa: E402
+from sphwave_cli.case import load_case
+from sphwave_cli.case.load import apply_override
+from sphwave_cli.errors import SphwaveError
+from sphwave_cli.impact import (first_impact_peak, lobovsky_h300, moving_average,
                                 resample)
-from sphwave_cli.machine import describe_machine  # noqa: E402
-from sphwave_cli.output.gauges import read_gauge_csv  # noqa: E402
+from sphwave_cli.machine import describe_machine
+from sphwave_cli.output.run_folder import read_gauge_csv, read_run_folder
 
 THRESHOLD = 0.1  # of rho0 g H: the arrival
 WINDOW = 0.1  # s after the arrival
@@ -103,15 +102,12 @@ class Row:
         return self.p2_5 <= value <= self.p97_5
 
 
-def resolved_case(out_dir):
-    """The case a run folder was made with (its case.resolved.toml, less the derived tables)."""
-    path = Path(out_dir) / "case.resolved.toml"
-    if not path.exists():
-        fail(f"{path}: not found (is {out_dir} a sphwave run folder?)")
-    doc = tomllib.loads(path.read_text())
-    doc.pop("sphwave", None)
-    doc.pop("derived", None)
-    return case_from_dict(doc, source=str(path))
+def run_folder(out_dir):
+    """The run folder (``output.run_folder``: its resolved case, validated, and its files)."""
+    try:
+        return read_run_folder(out_dir)
+    except SphwaveError as exc:
+        fail(str(exc))
 
 
 def sensor_columns(case):
@@ -415,13 +411,13 @@ def main(argv=None):
 
     runs = []
     for label, out_dir in zip(labels, out_dirs):
-        case = resolved_case(out_dir)
-        summary_path = Path(out_dir) / "summary.json"
+        folder = run_folder(out_dir)
+        case = folder.case
         info_path = Path(out_dir) / RUN_INFO
         by_offset, t, signals = analyse(out_dir, case)
         offset = min(by_offset)
         runs.append({"label": label, "out_dir": out_dir, "case": case,
-                     "summary": json.loads(summary_path.read_text()) if summary_path.exists() else None,
+                     "summary": folder.summary(),
                      "info": json.loads(info_path.read_text()) if info_path.exists() else None,
                      "by_offset": by_offset, "offset": offset, "rows": by_offset[offset],
                      "t": t, "signals": signals})

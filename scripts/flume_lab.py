@@ -58,7 +58,7 @@ import numpy as np
 from sphwave_cli.case import load_case
 from sphwave_cli.errors import SphwaveError
 from sphwave_cli.machine import describe_machine
-from sphwave_cli.output.run_folder import read_run_folder
+from sphwave_cli.output.run_folder import read_run_folder, read_summary
 from sphwave_cli.wave_analysis import (SingularSpacing, beat_variation, correlation_and_lag,
                                        decay_fit, harmonic_amplitudes, peak_period,
                                        reflection_return_time, regular_reflection,
@@ -97,9 +97,8 @@ class Lab:
         for s in sets:
             cmd += ["--set", s]
         shown = " ".join(c if " " not in c and '"' not in c else f"'{c}'" for c in cmd)
-        done = out / "summary.json"
-        if not (self.args.reuse and done.exists()
-                and json.loads(done.read_text()).get("status") == "finished"):
+        done = read_summary(out)
+        if not (self.args.reuse and done is not None and done.get("status") == "finished"):
             print("running:", shown, flush=True)
             res = subprocess.run([sys.executable, "-m", "sphwave_cli", *cmd[1:]], cwd=ROOT)
             if res.returncode != 0:

@@ -34,9 +34,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
 
-from sphwave_cli.machine import cpu_model  # noqa: E402
+from sphwave_cli.machine import cpu_model
 
 # The default selection: the in-process unit tests of the model and the whole-run physics
 # checks and pins (the command-line, rendering, fault and fuzz tests exercise other things

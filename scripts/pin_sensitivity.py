@@ -28,8 +28,8 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests"))
-import pinning  # noqa: E402
+
+from sphwave_cli import pinning
 
 MODEL_CHANGES = [
     ["physics.density_filter_every=60"],

@@ -20,16 +20,15 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from sphwave_cli.analysis import pressure_noise  # noqa: E402
-from sphwave_cli.case import load_case  # noqa: E402
-from sphwave_cli.machine import describe_machine  # noqa: E402
-from sphwave_cli.particles import Kind  # noqa: E402
-from sphwave_cli.setup.geometry import build_scene  # noqa: E402
-from sphwave_cli.solver.simulation import Simulation  # noqa: E402
+from sphwave_cli.analysis import pressure_noise
+from sphwave_cli.case import load_case
+from sphwave_cli.machine import describe_machine
+from sphwave_cli.particles import Kind
+from sphwave_cli.setup.geometry import build_scene
+from sphwave_cli.solver.simulation import Simulation
 
 CASE = ROOT / "cases" / "dambreak.toml"
 # The dam-break case file states h = 1.3 dx and the MLS filter explicitly, and explicit keys win

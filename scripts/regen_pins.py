@@ -5,7 +5,7 @@
 
 The pin is the state of cases/dambreak_coarse.toml (with the defaults of the code as it is)
 after a fixed number of steps, and its surge front and column height at a few times (see
-tests/pinning.py for what and why, bench/pins.md for the tolerances). It fails when the model
+sphwave_cli/pinning.py for what and why, bench/pins.md for the tolerances). It fails when the model
 changes; when a change of the model is intended, regenerate it with --write, look at the
 deviations printed, and commit the new pin on its own with a message that says it is a pin
 regeneration and why the model changed. Without --write nothing is written, and an existing pin
@@ -18,8 +18,8 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests"))
-import pinning  # noqa: E402
+
+from sphwave_cli import pinning
 
 
 def main():

@@ -25,13 +25,12 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
 
-from sphwave_cli.analysis import standing_wave_decay  # noqa: E402
-from sphwave_cli.case import load_case  # noqa: E402
-from sphwave_cli.machine import describe_machine  # noqa: E402
-from sphwave_cli.output.gauges import read_gauge_csv  # noqa: E402
-from sphwave_cli.run import read_summary, run_case  # noqa: E402
+from sphwave_cli.analysis import standing_wave_decay
+from sphwave_cli.case import load_case
+from sphwave_cli.machine import describe_machine
+from sphwave_cli.output.run_folder import read_gauge_csv, read_summary
+from sphwave_cli.run import run_case
 
 CASE = ROOT / "cases" / "standing_wave.toml"
 

@@ -31,12 +31,12 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 
-from sphwave_cli.analysis import fluid_inside_walls  # noqa: E402
-from sphwave_cli.machine import machine  # noqa: E402
-from sphwave_cli.particles import Kind  # noqa: E402
-from sphwave_cli.sweep import SweepCase, batch  # noqa: E402
-from sphwave_cli.sweep.plan import read_summary  # noqa: E402
-from sphwave_cli.sweep.results import final_state  # noqa: E402
+from sphwave_cli.analysis import fluid_inside_walls
+from sphwave_cli.machine import machine
+from sphwave_cli.particles import Kind
+from sphwave_cli.sweep import SweepCase, batch
+from sphwave_cli.output.run_folder import read_summary
+from sphwave_cli.sweep.results import final_state
 
 G = 9.81
 CASES = ROOT / "cases"

@@ -27,12 +27,11 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
 
-from sphwave_cli.analysis import (bed_level, breaking_crests, overturned_bins,  # noqa: E402
+from sphwave_cli.analysis import (bed_level, breaking_crests, overturned_bins,
                                   surface_profile)
-from sphwave_cli.errors import SphwaveError  # noqa: E402
-from sphwave_cli.output.run_folder import read_run_folder  # noqa: E402
+from sphwave_cli.errors import SphwaveError
+from sphwave_cli.output.run_folder import read_run_folder
 
 G = 9.81
 

@@ -124,7 +124,8 @@ def run(case_file, out_dir, end_time, overrides, resume_dir, quiet, threads, max
     """
     from sphwave_cli.errors import NumericalFailure
     from sphwave_cli.output.progress import ProgressWriter, format_duration
-    from sphwave_cli.run import read_summary, resume_case, run_case
+    from sphwave_cli.output.run_folder import read_summary
+    from sphwave_cli.run import resume_case, run_case
 
     if (case_file is None) == (resume_dir is None):
         raise click.UsageError("give a CASE.toml to run, or --resume OUT_DIR to continue a run")
@@ -156,7 +157,7 @@ def run(case_file, out_dir, end_time, overrides, resume_dir, quiet, threads, max
         sys.exit(exc.exit_code)
     if progress is not None:
         progress.end_time = sim.case.end_time
-    summary = read_summary(out_dir)
+    summary = read_summary(out_dir, strict=True)
     if not quiet or status != "finished":
         rate = summary["particle_steps_per_s"] or 0.0
         click.echo(f"{sim.case.name}: {status} at t = {sim.t:.6g} s after {summary['steps']} "
@@ -169,8 +170,9 @@ def run(case_file, out_dir, end_time, overrides, resume_dir, quiet, threads, max
 
 def _claim_output(out_dir: Path, overwrite: bool):
     from sphwave_cli.errors import OutputError
+    from sphwave_cli.output.run_folder import SUMMARY
 
-    if (out_dir / "summary.json").exists():
+    if (out_dir / SUMMARY).exists():
         if not overwrite:
             raise OutputError(f"{out_dir}: holds the results of an earlier run; use --overwrite "
                               "to replace them or --out for another folder")

@@ -5,7 +5,6 @@ cases the same way. Imports flow case -> setup -> solver -> output; only ``cli``
 """
 from __future__ import annotations
 
-import json
 import math
 import shutil
 import signal
@@ -21,6 +20,7 @@ from sphwave_cli.errors import CaseError, OutputError
 from sphwave_cli.output.checkpoint import CheckpointWriter
 from sphwave_cli.output.files import write_atomic
 from sphwave_cli.output.gauges import GaugeWriter, build_gauges
+from sphwave_cli.output.run_folder import RESOLVED, SUMMARY
 from sphwave_cli.output.summary import FluidSpeedMonitor, SummaryWriter
 from sphwave_cli.output.vtu import SnapshotWriter
 from sphwave_cli.particles import Kind
@@ -161,7 +161,7 @@ def run_case(case: Case, case_path: Path, out_dir: Path, *, progress=None, max_s
     scene, signal_ = prepare(case, case_path.parent, source=case_path)
     est = estimate(case, scene, signal_)
     prepare_output(out_dir, est, case)
-    write_atomic(out_dir / "case.resolved.toml",
+    write_atomic(out_dir / RESOLVED,
                  to_toml(case, resolved_extra(case, scene, est, threads, case_path.parent)))
     sim = Simulation(case, scene, paddle=signal_)
     return _run(sim, case, out_dir, case_path.parent, progress, max_steps, threads, snapshots)
@@ -169,17 +169,17 @@ def run_case(case: Case, case_path: Path, out_dir: Path, *, progress=None, max_s
 
 def resume_case(out_dir: Path, *, end_time=None, progress=None, max_steps=None, threads=None):
     """Continue the run in ``out_dir`` from its checkpoint (to ``end_time``, default the case's)."""
-    from sphwave_cli.output import checkpoint
-    from sphwave_cli.output.run_folder import RESOLVED, read_run_folder
+    from sphwave_cli.output.run_folder import (CHECKPOINT, read_checkpoint, read_run_folder,
+                                               read_summary)
 
-    ckpt = out_dir / checkpoint.FILENAME
+    ckpt = out_dir / CHECKPOINT
     for path in (out_dir / RESOLVED, ckpt):
         if not path.exists():
             raise OutputError(f"{out_dir}: cannot resume: {path.name} is missing (the run wrote "
                               "no checkpoint yet, or this is not a sphwave output folder)")
     folder = read_run_folder(out_dir, end_time=end_time)
     case, case_dir, resolved = folder.case, folder.case_dir, folder.resolved_path
-    state, meta = checkpoint.load(ckpt)
+    state, meta = read_checkpoint(ckpt)
     scene, signal_ = prepare(case, case_dir, source=resolved)
     sim = Simulation(case, scene, paddle=signal_)
     try:
@@ -189,10 +189,7 @@ def resume_case(out_dir: Path, *, end_time=None, progress=None, max_steps=None, 
     if sim.t >= case.end_time * (1 - 1e-12):
         raise OutputError(f"{out_dir}: the run already reached t = {sim.t:g} s; give a later "
                           "--end-time to go on")
-    previous = {}
-    summary = out_dir / "summary.json"
-    if summary.exists():
-        previous = json.loads(summary.read_text())
+    previous = read_summary(out_dir, strict=True) or {}
     return _run(sim, case, out_dir, case_dir, progress, max_steps, threads, None,
                 entries=meta["snapshots"], rows=meta["gauges"], previous=previous)
 
@@ -235,7 +232,7 @@ def _run(sim, case, out_dir, case_dir, progress, max_steps, threads, snapshots, 
         snap_writer = SnapshotWriter(out_dir, case.name, case.output.snapshot_interval,
                                      case.output.compression, case.output.float32, entries=entries)
         writers.append(snap_writer)
-    writers.append(SummaryWriter(out_dir / "summary.json", case, previous=previous, speed=speed,
+    writers.append(SummaryWriter(out_dir / SUMMARY, case, previous=previous, speed=speed,
                                  extra={"threads": threads, "version": __version__}))
     interval = case.output.checkpoint_interval or case.output.snapshot_interval
     writers.append(CheckpointWriter(out_dir, interval, snap_writer, gauge_writer, case_dir))
@@ -244,9 +241,5 @@ def _run(sim, case, out_dir, case_dir, progress, max_steps, threads, snapshots, 
     with StopOnSignal(sim) as stopper:
         status = sim.run(writers, max_steps=max_steps)
     return sim, status, stopper
-
-
-def read_summary(out_dir: Path) -> dict:
-    return json.loads((Path(out_dir) / "summary.json").read_text())
 
 

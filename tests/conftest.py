@@ -57,8 +57,8 @@ def lattice(nx, ny, dx, x0=0.0, y0=0.0):
 
 @pytest.fixture(scope="session")
 def coarse_record():
-    """The pinned coarse dam break (tests/pinning.py), run once for the session: the state after
+    """The pinned coarse dam break (sphwave_cli/pinning.py), run once for the session: the state after
     its pinned steps, then gauges and energies at a few times (test_pins.py, test_physics.py)."""
-    import pinning
+    from sphwave_cli import pinning
 
     return pinning.record()

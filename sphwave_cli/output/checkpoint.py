@@ -1,7 +1,7 @@
 """Full-state checkpoints for ``sphwave run --resume``: the simulation's arrays and clock plus
 what the writers had collected (snapshot list, gauge rows), in one ``checkpoint.npz`` replaced
 atomically. A resumed run takes the same steps as an uninterrupted one: same particles at the
-same times, bit for bit."""
+same times, bit for bit. ``output.run_folder.read_checkpoint`` reads it back."""
 from __future__ import annotations
 
 import io
@@ -44,14 +44,3 @@ def save(path, sim, snapshots, gauges, case_dir):
     buf = io.BytesIO()
     np.savez(buf, meta=np.array(json.dumps(meta)), **sim.state_dict())
     write_atomic(path, buf.getvalue())
-
-
-def load(path):
-    """(state dict, meta dict) of a checkpoint."""
-    with np.load(path, allow_pickle=False) as data:
-        state = {k: data[k] for k in data.files if k != "meta"}
-        meta = json.loads(str(data["meta"]))
-    meta["snapshots"] = [tuple(e) for e in meta["snapshots"]]
-    return state, meta
-
-

@@ -240,12 +240,3 @@ def csv_text(columns, rows) -> str:
     for row in rows:
         writer.writerow([f"{row[0]:.6f}"] + [f"{v:.6g}" for v in row[1:]])
     return buf.getvalue()
-
-
-def read_gauge_csv(path):
-    """(columns, array) of a gauge CSV."""
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader)
-        data = np.array([[float(v) for v in row] for row in reader], dtype=float)
-    return header, data.reshape(-1, len(header))

@@ -1,9 +1,12 @@
 """One reader of a run's output folder: the resolved case and the files the run wrote.
 
-Everything that reads a finished (or stopped) run goes through ``read_run_folder``: ``sphwave
-run --resume``, ``sphwave plot``, ``sphwave render`` and the scripts (check_regular_wave.py,
-wave_breaking.py, flume_lab.py). So ``case.resolved.toml`` is parsed and validated in one place,
-and every problem with a folder is one ``OutputError`` line naming the file.
+Everything that reads a finished (or stopped) run goes through this module: ``sphwave run
+--resume``, ``sphwave plot``, ``sphwave render``, the sweep (``sweep.plan``, ``sweep.results``)
+and the scripts. It is the one place that parses ``case.resolved.toml`` (``read_resolved``),
+``summary.json`` (``read_summary``), a gauge CSV (``read_gauge_csv``) and ``checkpoint.npz``
+(``read_checkpoint``); the writers live beside the data they write (``output.gauges``,
+``output.summary``, ``output.checkpoint``). ``read_run_folder`` adds the validated ``Case``, and
+every problem with a folder is one ``OutputError`` line naming the file.
 
 What a run folder holds (README, "Using it"):
 
@@ -15,10 +18,13 @@ What a run folder holds (README, "Using it"):
 """
 from __future__ import annotations
 
+import csv
 import json
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
+
+import numpy as np
 
 from sphwave_cli.case.schema import Case
 from sphwave_cli.errors import CaseError, OutputError
@@ -54,12 +60,7 @@ class RunFolder:
 
     def summary(self) -> dict | None:
         """The parsed summary.json, or None when the run wrote none."""
-        if self.summary_path is None:
-            return None
-        try:
-            return json.loads(self.summary_path.read_text(encoding="utf-8"))
-        except (OSError, ValueError) as exc:
-            raise OutputError(f"{self.summary_path}: cannot read it ({exc})") from None
+        return read_summary(self.path, strict=True)
 
     def snapshots(self) -> list[tuple[float, Path]]:
         """(time, VTU path) of every snapshot in the .pvd, each checked to exist."""
@@ -78,8 +79,6 @@ class RunFolder:
 
     def gauge(self, name: str):
         """(columns, array) of the gauge CSV ``name`` (e.g. ``gauges_elevation.csv``)."""
-        from sphwave_cli.output.gauges import read_gauge_csv
-
         path = self.path / name
         if not path.is_file():
             raise OutputError(f"{path}: missing (does the case have these gauges?)")
@@ -107,14 +106,8 @@ def read_run_folder(out_dir, end_time=None) -> RunFolder:
     if not path.is_dir():
         raise OutputError(f"{path}: no such output folder")
     resolved = path / RESOLVED
-    try:
-        document = tomllib.loads(resolved.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise OutputError(f"{resolved}: missing (every run writes it; is this a sphwave output "
-                          "folder?)") from None
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise OutputError(f"{resolved}: cannot read it ({exc})") from None
-    fields = {k: v for k, v in document.items() if k not in EXTRA_TABLES}
+    document = read_resolved(path)
+    fields = case_fields(document)
     if end_time is not None:
         fields["end_time"] = end_time
     try:
@@ -148,3 +141,76 @@ def _case_dir(path: Path, document: dict, case: Case) -> Path:
             if (folder / wm.file).is_file():  # an absolute file ignores the folder
                 return folder
     return candidates[0]
+
+
+# ---------------------------------------------------------------- the files, one parser each
+
+def read_resolved(out_dir) -> dict:
+    """The parsed ``case.resolved.toml`` of a run folder, ``[sphwave]`` and ``[derived]``
+    included (not validated: ``read_run_folder`` validates it as a case).
+
+    Raises
+    ------
+    OutputError
+        The file is missing or is not readable TOML.
+    """
+    resolved = Path(out_dir) / RESOLVED
+    try:
+        return tomllib.loads(resolved.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise OutputError(f"{resolved}: missing (every run writes it; is this a sphwave output "
+                          "folder?)") from None
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        raise OutputError(f"{resolved}: cannot read it ({exc})") from None
+
+
+def case_fields(document: dict) -> dict:
+    """The case's own tables of a parsed ``case.resolved.toml`` (less ``[sphwave]`` and
+    ``[derived]``, which are written beside the case)."""
+    return {k: v for k, v in document.items() if k not in EXTRA_TABLES}
+
+
+def has_resolved(out_dir) -> bool:
+    return (Path(out_dir) / RESOLVED).is_file()
+
+
+def has_checkpoint(out_dir) -> bool:
+    return (Path(out_dir) / CHECKPOINT).is_file()
+
+
+def read_summary(out_dir, strict: bool = False) -> dict | None:
+    """The parsed ``summary.json`` of a run folder; None when there is none.
+
+    With ``strict`` an unreadable file raises ``OutputError`` naming it; without, it reads as
+    None too (a sweep treats such a folder as not run yet).
+    """
+    path = Path(out_dir) / SUMMARY
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        return None
+    except (OSError, ValueError) as exc:
+        if strict:
+            raise OutputError(f"{path}: cannot read it ({exc})") from None
+        return None
+
+
+def read_gauge_csv(path):
+    """(columns, array) of a gauge CSV (``output.gauges`` writes them: a header row, ``time``
+    then one column per gauge, one row per sample)."""
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        data = np.array([[float(v) for v in row] for row in reader], dtype=float)
+    return header, data.reshape(-1, len(header))
+
+
+def read_checkpoint(path):
+    """(state dict, meta dict) of a ``checkpoint.npz`` (``output.checkpoint`` writes it): the
+    simulation's arrays and clock, and what the writers had collected (snapshot entries as
+    tuples, gauge rows, the case's folder)."""
+    with np.load(path, allow_pickle=False) as data:
+        state = {k: data[k] for k in data.files if k != "meta"}
+        meta = json.loads(str(data["meta"]))
+    meta["snapshots"] = [tuple(e) for e in meta["snapshots"]]
+    return state, meta

@@ -39,7 +39,8 @@ from sphwave_cli.errors import SphwaveError
 from sphwave_cli.machine import usable_cores
 from sphwave_cli.output.progress import format_duration
 from sphwave_cli.sweep import manifest as mf
-from sphwave_cli.sweep.plan import DONE, FAILED, plan, read_summary
+from sphwave_cli.output.run_folder import read_summary
+from sphwave_cli.sweep.plan import DONE, FAILED, plan
 from sphwave_cli.sweep.results import case_results
 from sphwave_cli.sweep.spec import Sweep, SweepFileError
 

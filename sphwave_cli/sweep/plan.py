@@ -6,24 +6,19 @@ A case folder is the ground truth: ``summary.json`` says how its run ended (``fi
 """
 from __future__ import annotations
 
-import json
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
+from sphwave_cli.errors import OutputError
+from sphwave_cli.output.run_folder import (case_fields, has_checkpoint, has_resolved,
+                                           read_resolved, read_summary)
 from sphwave_cli.sweep.spec import Sweep, SweepCase, SweepFileError
 
 LOG_NAME = "run.log"     # the case's stdout and stderr, one block per attempt
 
 # what a folder's state means for the next sweep run
 DONE, FAILED, RESUME, START = "done", "failed", "resume", "start"
-
-
-def read_summary(folder: Path) -> dict | None:
-    try:
-        return json.loads((Path(folder) / "summary.json").read_text())
-    except (OSError, ValueError):
-        return None
 
 
 def folder_state(folder: Path) -> str:
@@ -38,7 +33,7 @@ def folder_state(folder: Path) -> str:
         return DONE
     if status == "failed":
         return FAILED
-    if (folder / "checkpoint.npz").exists() and (folder / "case.resolved.toml").exists():
+    if has_checkpoint(folder) and has_resolved(folder):
         return RESUME
     return START
 
@@ -48,13 +43,10 @@ def stale_key(case_obj, folder: Path) -> str | None:
     sweep's case (the folder holds a run of other settings), or None."""
     from sphwave_cli.case import to_toml
 
-    path = Path(folder) / "case.resolved.toml"
     try:
-        there = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OSError, tomllib.TOMLDecodeError, UnicodeDecodeError):
+        there = case_fields(read_resolved(folder))
+    except OutputError:
         return None
-    for extra in ("sphwave", "derived"):
-        there.pop(extra, None)
     here = tomllib.loads(to_toml(case_obj))
     return _first_difference(here, there, "")
 
@@ -97,7 +89,7 @@ def plan(sweep: Sweep, retry_failed: bool = False, cases=None) -> list[Planned]:
     for c, case_obj in zip(sweep.cases, loaded):
         folder = sweep.out / c.name
         state = folder_state(folder)
-        if state != START or (folder / "case.resolved.toml").exists():
+        if state != START or has_resolved(folder):
             key = stale_key(case_obj, folder)
             if key is not None:
                 raise SweepFileError(

@@ -14,13 +14,14 @@ numbers are the same wherever and however the run went:
 from __future__ import annotations
 
 import math
-import tomllib
 from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
 
-from sphwave_cli.sweep.plan import read_summary
+from sphwave_cli.output.run_folder import (CHECKPOINT, RESOLVED, case_fields, has_resolved,
+                                           read_checkpoint, read_gauge_csv, read_resolved,
+                                           read_summary)
 
 GAUGE_STATS = (("max", np.nanmax), ("min", np.nanmin), ("mean", np.nanmean), ("std", np.nanstd))
 SUMMARY_RESULTS = ("sim_time", "max_density_deviation_pct", "max_fluid_speed", "dt_min", "dt_max")
@@ -28,10 +29,7 @@ SUMMARY_RESULTS = ("sim_time", "max_density_deviation_pct", "max_fluid_speed", "
 
 def resolved_case(folder: Path) -> dict:
     """The folder's ``case.resolved.toml`` without the sphwave/derived tables."""
-    doc = tomllib.loads((Path(folder) / "case.resolved.toml").read_text(encoding="utf-8"))
-    for extra in ("sphwave", "derived"):
-        doc.pop(extra, None)
-    return doc
+    return case_fields(read_resolved(folder))
 
 
 def final_state(folder: Path) -> SimpleNamespace:
@@ -39,11 +37,10 @@ def final_state(folder: Path) -> SimpleNamespace:
     the last good state of a numerical failure) as attributes x, y, vx, vy, rho, mass, kind,
     t, and ``case`` (the resolved ``Case``)."""
     from sphwave_cli.case import case_from_dict
-    from sphwave_cli.output import checkpoint
 
     folder = Path(folder)
-    state, _ = checkpoint.load(folder / checkpoint.FILENAME)
-    case = case_from_dict(resolved_case(folder), source=str(folder / "case.resolved.toml"))
+    state, _ = read_checkpoint(folder / CHECKPOINT)
+    case = case_from_dict(resolved_case(folder), source=str(folder / RESOLVED))
     return SimpleNamespace(case=case, t=float(state["t"]),
                            **{k: state[k] for k in ("x", "y", "vx", "vy", "rho", "mass", "kind")})
 
@@ -51,8 +48,6 @@ def final_state(folder: Path) -> SimpleNamespace:
 def gauge_statistics(folder: Path) -> dict:
     """``{column_stat: value}`` over every gauge CSV of the folder."""
     import warnings
-
-    from sphwave_cli.output.gauges import read_gauge_csv
 
     out = {}
     for path in sorted(Path(folder).glob("gauges_*.csv")):
@@ -72,7 +67,6 @@ def front_errors(folder: Path) -> dict:
     """Surge-front errors of a dam break with the experiment's column (else {})."""
     from sphwave_cli.analysis import (FRONT_T_STAR_MAX, best_shift, curve_error,
                                       dam_break_dimensionless, experiment_front)
-    from sphwave_cli.output.gauges import read_gauge_csv
     from sphwave_cli.viz.plot import dam_break_scales
 
     path = Path(folder) / "gauges_surge.csv"
@@ -102,6 +96,6 @@ def case_results(folder: Path) -> dict:
         return {}
     out = {k: summary[k] for k in SUMMARY_RESULTS if summary.get(k) is not None}
     out.update(gauge_statistics(folder))
-    if (Path(folder) / "case.resolved.toml").exists():
+    if has_resolved(folder):
         out.update(front_errors(folder))
     return {k: v for k, v in out.items() if not (isinstance(v, float) and math.isnan(v))}

@@ -36,7 +36,6 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
-import math
 import re
 import tomllib
 from dataclasses import dataclass, field
@@ -320,7 +319,3 @@ def _case_message(sweep: Sweep, c: SweepCase, message: str) -> str:
                      else f"{c.where}.set")
             return f"{sweep.source}: {table}.{_toml_key(key)} = {toml_value(value)}: {text}"
     return f"{sweep.source}: {c.where}: {text}"
-
-
-def is_number(value) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)

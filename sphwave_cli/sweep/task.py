@@ -32,7 +32,8 @@ import time
 from datetime import datetime, timezone
 from pathlib import Path
 
-from sphwave_cli.sweep.plan import DONE, FAILED, LOG_NAME, RESUME, folder_state, read_summary
+from sphwave_cli.output.run_folder import read_summary
+from sphwave_cli.sweep.plan import DONE, FAILED, LOG_NAME, RESUME, folder_state
 
 POLL_S = 0.5               # how often a task looks at its child and the stop event
 LOCK_WAIT_S = 600.0        # longest wait for an earlier process of the case to let go

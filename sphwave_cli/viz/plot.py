@@ -29,8 +29,7 @@ import numpy as np
 
 from sphwave_cli.analysis import read_experiment
 from sphwave_cli.errors import OutputError
-from sphwave_cli.output.gauges import read_gauge_csv
-from sphwave_cli.output.run_folder import RunFolder, read_run_folder
+from sphwave_cli.output.run_folder import RunFolder, read_gauge_csv, read_run_folder
 
 DEFAULT_SIZE = (1200, 800)  # pixels
 DPI = 100
@@ -39,12 +38,6 @@ EXPERIMENT_LABELS = {"dsph": "K&O 1996 (DualSPHysics digitisation)",
                      "spj": "K&O 1996 (Violeau 2012 digitisation)",
                      "pysph": "K&O 1996 (PySPH digitisation)"}
 EXPERIMENT_MARKERS = {"dsph": "o", "spj": "s", "pysph": "^"}
-
-
-def read_resolved_case(out_dir) -> dict:
-    """The parsed ``case.resolved.toml`` of a run (``output.run_folder`` reads it; raises
-    ``OutputError`` naming the file)."""
-    return read_run_folder(out_dir).document
 
 
 def _figure(size, nrows=1, ncols=1, sharex=True):

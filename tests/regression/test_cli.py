@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from conftest import CASES, run_cli
-from sphwave_cli.output.gauges import read_gauge_csv
+from sphwave_cli.output.run_folder import read_gauge_csv
 from sphwave_cli.output.vtu import read_pvd
 
 COARSE = CASES / "dambreak_coarse.toml"

@@ -16,7 +16,7 @@ import tomli_w
 
 from conftest import CASES, run_cli
 from sphwave_cli.case import load_case
-from sphwave_cli.output.gauges import read_gauge_csv
+from sphwave_cli.output.run_folder import read_gauge_csv
 from sphwave_cli.output.run_folder import read_run_folder
 from sphwave_cli.output.vtu import read_pvd
 from sphwave_cli.particles import Kind

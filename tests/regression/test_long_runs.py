@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-import pinning
+from sphwave_cli import pinning
 from conftest import CASES
 from sphwave_cli.analysis import experiment_front
 from sphwave_cli.case import load_case

@@ -9,10 +9,10 @@ to change, regenerate the pin (that script's --write) and commit it on its own, 
 """
 import pytest
 
-import pinning
+from sphwave_cli import pinning
 
 HOW = (f"if the model is meant to change, regenerate the pin with `{pinning.REGENERATE}` and "
-       "commit it on its own, saying so (tolerances: tests/pinning.py, bench/pins.md)")
+       "commit it on its own, saying so (tolerances: sphwave_cli/pinning.py, bench/pins.md)")
 
 
 @pytest.fixture(scope="module")
@@ -21,7 +21,7 @@ def stored():
 
 
 def test_stored_pin_is_of_the_pinned_run(stored, coarse_record):
-    """The file holds what tests/pinning.py pins (same case, steps, times, particles)."""
+    """The file holds what sphwave_cli/pinning.py pins (same case, steps, times, particles)."""
     meta = stored["meta"]
     assert meta["case"] == str(pinning.CASE.relative_to(pinning.ROOT))
     assert meta["steps"] == pinning.STATE_STEPS == int(stored["state_steps"])

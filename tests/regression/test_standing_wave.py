@@ -18,7 +18,7 @@ import pytest
 from conftest import CASES
 from sphwave_cli.analysis import standing_wave_decay
 from sphwave_cli.case import load_case
-from sphwave_cli.output.gauges import read_gauge_csv
+from sphwave_cli.output.run_folder import read_gauge_csv
 from sphwave_cli.run import run_case
 
 CASE = CASES / "standing_wave.toml"

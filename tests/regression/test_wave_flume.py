@@ -18,7 +18,8 @@ import tomli_w
 
 from conftest import CASES, run_cli
 from sphwave_cli.case import case_from_dict, load_case
-from sphwave_cli.output.gauges import build_gauges, read_gauge_csv
+from sphwave_cli.output.gauges import build_gauges
+from sphwave_cli.output.run_folder import read_gauge_csv
 from sphwave_cli.output.vtu import read_pvd
 from sphwave_cli.particles import Kind
 from sphwave_cli.run import prepare
