@@ -50,6 +50,7 @@ from sphwave_cli.analysis import (FRONT_T_STAR_MAX, convergence_order, curve_err
                                   experiment_front,
                                   dam_break_dimensionless, mechanical_energy)
 from sphwave_cli.machine import machine
+from sphwave_cli.particles import Kind
 from sphwave_cli.output.run_folder import read_gauge_csv, read_summary
 from sphwave_cli.sweep import SweepCase, batch
 from sphwave_cli.sweep.results import final_state, front_errors
@@ -107,7 +108,7 @@ def dam_break_row(case: SweepCase, record: dict) -> dict:
     t_star, x_star, h_star = dam_break_dimensionless(data[:, 0], data[:, 1], data[:, 2], a, G)
     err = front_errors(folder)
     end = final_state(folder)
-    fluid = end.kind == 0
+    fluid = end.kind == Kind.FLUID
     e1 = sum(mechanical_energy(end, G))
     n = round(a / case.params["particles.dx"])
     return {"dx": a / n, "n_per_a": n, "particles": summary["particles"]["total"],
@@ -134,7 +135,7 @@ def still_row(case: SweepCase, record: dict) -> dict:
     late = data[:, 0] >= end_time - 0.5
     p_mean = float(np.nanmean(data[late, 1]))
     end = final_state(folder)
-    fluid = end.kind == 0
+    fluid = end.kind == Kind.FLUID
     speed = np.hypot(end.vx[fluid], end.vy[fluid])
     return {"hydrostatic_error_pct": 100.0 * abs(p_mean / (1000.0 * G * (1.0 - y_probe)) - 1.0),
             "hydrostatic_signed_pct": 100.0 * (p_mean / (1000.0 * G * (1.0 - y_probe)) - 1.0),

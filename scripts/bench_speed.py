@@ -28,6 +28,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 from sphwave_cli.machine import machine
+from sphwave_cli.particles import Kind
 
 
 def count_pairs(sim) -> int:
@@ -42,7 +43,7 @@ def count_pairs(sim) -> int:
         return 0
     i, j = pairs[:, 0], pairs[:, 1]
     r = np.hypot(sim.x[i] - sim.x[j], sim.y[i] - sim.y[j])
-    fluid = sim.kind == 0
+    fluid = sim.kind == Kind.FLUID
     return int(np.count_nonzero((r < sim.h[i] + sim.h[j]) & (fluid[i] | fluid[j])))
 
 

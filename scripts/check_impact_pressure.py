@@ -53,6 +53,7 @@ ROOT = Path(__file__).resolve().parents[1]
 import tomli_w
 
 from sphwave_cli.case import load_case
+from sphwave_cli.case.derived import Derived
 from sphwave_cli.case.load import apply_override
 from sphwave_cli.errors import SphwaveError
 from sphwave_cli.impact import (first_impact_peak, lobovsky_h300, moving_average,
@@ -152,7 +153,7 @@ def analyse(out_dir, case):
 
 
 def arrival_threshold(case):
-    g = math.hypot(*case.fluid.gravity)
+    g = Derived.from_case(case).g
     return THRESHOLD * case.fluid.rho0 * g * max(b.height for b in case.geometry.blocks)
 
 

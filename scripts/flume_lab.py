@@ -159,19 +159,20 @@ def irregular_window(case, x):
     """The time from which a wave reflected at the beach toe can be back at the gauge x: the
     earliest over the segments of ``t_i + (2 x_toe - x0 - x) / c_g(omega_i)`` (each segment's
     front at its group speed; the beach's reflection before the toe is none)."""
-    from sphwave_cli.wavemaker.factory import gravity, paddle_depth
+    from sphwave_cli.case.derived import Derived
     from sphwave_cli.wavemaker.theory import group_speed
 
     wm = case.wavemaker
     toe = min(min(p[0] for p in w.points) for w in case.geometry.walls) if case.geometry.walls \
         else case.geometry.tank.x0 + case.geometry.tank.width
-    cg = group_speed(np.asarray(wm.omega), paddle_depth(case), gravity(case))
+    derived = Derived.from_case(case)
+    cg = group_speed(np.asarray(wm.omega), derived.paddle_depth, derived.g)
     return float(np.min(np.asarray(wm.t_start) + (2 * toe - wm.x0 - x) / cg))
 
 
 def study_irregular(lab):
+    from sphwave_cli.case.derived import Derived
     from sphwave_cli.viz.plot import plot_elevation, plot_elevation_spectra
-    from sphwave_cli.wavemaker.factory import gravity, paddle_depth
 
     folder, shown, summary = lab.run("irregular", IRREGULAR, [])
     case = folder.case
@@ -182,9 +183,10 @@ def study_irregular(lab):
     t = meas[:, 0]
     pred_t = np.column_stack([np.interp(t, pred[:, 0], pred[:, j]) for j in range(1, pred.shape[1])])
     rows = []
+    derived = Derived.from_case(case)
     for j, x in enumerate(case.gauges.elevation_x):
         m, p = meas[:, j + 1], pred_t[:, j]
-        front = (x - case.wavemaker.x0) / math.sqrt(gravity(case) * paddle_depth(case))
+        front = (x - case.wavemaker.x0) / math.sqrt(derived.g * derived.paddle_depth)
         t_end = irregular_window(case, x)
         for label, (a, b) in (("linear window", (front, t_end)), ("whole record", (0.0, t[-1]))):
             inside = (t >= a) & (t <= b) & np.isfinite(m)
@@ -471,7 +473,7 @@ def study_long(lab):
 
 
 def _target_x(folder, t):
-    from sphwave_cli.wavemaker.factory import paddle_signal
+    from sphwave_cli.setup.wavemaker import paddle_signal
 
     return paddle_signal(folder.case, folder.case_dir).position(t)
 

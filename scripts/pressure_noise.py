@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import math
 import sys
 import time
 from pathlib import Path
@@ -61,7 +60,7 @@ def measure(name, overrides, dx, t_end, threads):
     fluid = f["kind"] == Kind.FLUID
     derived = scene.derived
     height = case.geometry.blocks[0].height
-    scale = derived.rho0 * math.hypot(*derived.gravity) * height
+    scale = derived.rho0 * derived.g * height
     noise = pressure_noise(f["x"], f["y"], f["p"], fluid, 2.0 * derived.h, scale)
     rho_dev = float(np.abs(f["rho"][fluid] / derived.rho0 - 1.0).max())
     resolved = (f"{case.particles.kernel} h = {case.particles.h_factor:g} dx, {case.boundary.model} "

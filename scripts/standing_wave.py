@@ -28,6 +28,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 from sphwave_cli.analysis import standing_wave_decay
 from sphwave_cli.case import load_case
+from sphwave_cli.case.derived import Derived
 from sphwave_cli.machine import describe_machine
 from sphwave_cli.output.run_folder import read_gauge_csv, read_summary
 from sphwave_cli.run import run_case
@@ -85,7 +86,7 @@ def run_variant(name, overrides, dx, periods, threads, work: Path) -> dict:
     case = load_case(CASE, overrides + [f"particles.dx={dx}"])
     sw = case.standing_wave
     width, depth = case.geometry.tank.width, case.geometry.blocks[0].height
-    g = math.hypot(*case.fluid.gravity)
+    g = Derived.from_case(case).g
     k = sw.mode * math.pi / width
     period = 2.0 * math.pi / math.sqrt(g * k * math.tanh(k * depth))
     case = load_case(CASE, overrides + [f"particles.dx={dx}", f"end_time={periods * period}"])

@@ -32,6 +32,7 @@ from sphwave_cli.analysis import (bed_level, breaking_crests, overturned_bins,
                                   surface_profile)
 from sphwave_cli.errors import SphwaveError
 from sphwave_cli.output.run_folder import read_run_folder
+from sphwave_cli.particles import Kind
 
 G = 9.81
 
@@ -53,7 +54,7 @@ def analyse(run: Path, from_time: float):
     if not entries:
         raise SystemExit(f"{run}: no snapshots after t = {from_time}")
     x, y, vx, vy, kind = load_snapshot(entries[0][1])
-    xmin, xmax = float(x[kind == 0].min()), float(x[kind == 0].max())
+    xmin, xmax = float(x[kind == Kind.FLUID].min()), float(x[kind == Kind.FLUID].max())
     edges = np.arange(xmin, xmax + 2 * dx, 2 * dx)
     centres = 0.5 * (edges[1:] + edges[:-1])
     eta_max = np.full(len(centres), -np.inf)

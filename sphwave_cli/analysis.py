@@ -14,6 +14,8 @@ from importlib import resources
 import numpy as np
 from numba import njit
 
+from sphwave_cli.particles import Kind
+
 EXPERIMENT_FILE = "koshizuka_oka_1996_front.csv"
 # The experiment's front reaches the far wall (X* = 4) at about t* = 3.2; beyond it the data
 # says nothing about the front.
@@ -81,7 +83,7 @@ def dam_break_dimensionless(t, front_x, column_height, a, g, x_back=0.0):
 
 def mechanical_energy(sim, g=9.81, y_ref=0.0):
     """Kinetic + potential energy of the fluid per unit width, J/m."""
-    fluid = sim.kind == 0
+    fluid = sim.kind == Kind.FLUID
     m = sim.mass[fluid]
     kinetic = 0.5 * float(np.sum(m * (sim.vx[fluid] ** 2 + sim.vy[fluid] ** 2)))
     potential = float(np.sum(m * g * (sim.y[fluid] - y_ref)))
@@ -94,7 +96,7 @@ def fluid_inside_walls(sim) -> int:
     polyline is only defined near it)."""
     from sphwave_cli.setup.geometry import signed_distance
 
-    fluid = sim.kind == 0
+    fluid = sim.kind == Kind.FLUID
     x, y = sim.x[fluid], sim.y[fluid]
     bad = np.zeros(len(x), bool)
     geo = sim.case.geometry
@@ -124,7 +126,7 @@ def surface_profile(x, y, kind, edges):
     top = np.full(nb, np.nan)
     bed = np.full(nb, np.nan)
     b = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, nb - 1)
-    fluid, walls = kind == 0, kind == 1
+    fluid, walls = kind == Kind.FLUID, kind == Kind.WALL
     np.fmax.at(top, b[fluid], y[fluid])
     np.fmax.at(bed, b[walls], y[walls])
     return top, bed
@@ -140,7 +142,7 @@ def overturned_bins(x, y, kind, edges, dx, still_level):
     """Bins where a wave overturns: air under fluid, a vertical gap of more than 3 dx between
     fluid particles above half the still depth, with fluid above the still level (a jet thrown
     ahead of the crest, or the tube of a plunging breaker). Returns the bin indices."""
-    fluid = kind == 0
+    fluid = kind == Kind.FLUID
     b = np.searchsorted(edges, x[fluid], side="right") - 1
     ys = y[fluid]
     keep = (b >= 0) & (b < len(edges) - 1) & (ys > 0.5 * still_level)
@@ -173,7 +175,7 @@ def breaking_crests(x, y, vx, kind, edges, dx, still_level, g=9.81, threshold=1.
     top, bed = surface_profile(x, y, kind, edges)
     eta = top - still_level
     depth = still_level - bed_level(bed, dx)
-    fluid = kind == 0
+    fluid = kind == Kind.FLUID
     b = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, len(top) - 1)
     out = []
     for k in range(1, len(top) - 1):

@@ -256,7 +256,7 @@ def motion(case_file, overrides, out_file, dt, predict, at):
     from sphwave_cli.errors import CaseError
     from sphwave_cli.output.files import write_atomic
     from sphwave_cli.output.gauges import csv_text, elevation_column
-    from sphwave_cli.wavemaker.factory import paddle_signal
+    from sphwave_cli.setup.wavemaker import paddle_signal
     from sphwave_cli.wavemaker.signals import motion_table
 
     case = _load(case_file, overrides)
@@ -269,7 +269,7 @@ def motion(case_file, overrides, out_file, dt, predict, at):
         raise click.UsageError("--at goes with --predict")
     t, x, u = motion_table(signal_, case.end_time, dt)
     if predict:
-        from sphwave_cli.wavemaker.prediction import case_prediction
+        from sphwave_cli.setup.wavemaker import case_prediction
 
         points = None
         if at is not None:

@@ -27,7 +27,7 @@ from sphwave_cli.particles import Kind
 from sphwave_cli.setup.geometry import Scene, build_scene
 from sphwave_cli.solver.simulation import Simulation
 from sphwave_cli.solver.timestep import time_step
-from sphwave_cli.wavemaker.factory import paddle_signal  # noqa: F401  (re-exported: run.paddle_signal)
+from sphwave_cli.setup.wavemaker import paddle_signal  # noqa: F401  (re-exported: run.paddle_signal)
 
 # Rough throughput of this code on one core of a 2-core machine, for `sphwave check`'s
 # run-time estimate only (measured by scripts/bench_speed.py; see bench/).
@@ -68,7 +68,7 @@ class Estimate:
 def estimate(case: Case, scene: Scene, signal_=None) -> Estimate:
     """The Eq. 12 step at the start (accelerations ~ g, paddle at its top speed) and a rough
     cost of the whole run."""
-    g = math.hypot(*case.fluid.gravity)
+    g = scene.derived.g
     nu = case.fluid.nu if case.physics.laminar_viscosity else 0.0
     u_wall = 0.0
     if signal_ is not None:
@@ -201,7 +201,7 @@ def write_prediction(case, case_dir, out_dir):
     constant-depth theory does not apply); nothing without a wavemaker or gauges."""
     from sphwave_cli.output.gauges import csv_text, elevation_column
     from sphwave_cli.output.run_folder import PREDICTION
-    from sphwave_cli.wavemaker.prediction import predict_case_gauges
+    from sphwave_cli.setup.wavemaker import predict_case_gauges
 
     n = int(math.floor(case.end_time / case.output.gauge_interval + 1e-9)) + 1
     t = case.output.gauge_interval * np.arange(n)

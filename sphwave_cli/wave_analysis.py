@@ -430,13 +430,14 @@ class RegularTheory:
 
 def regular_theory(case) -> RegularTheory:
     """Linear piston theory for the case's regular wavemaker (ValueError without one)."""
-    from sphwave_cli.wavemaker.factory import gravity, paddle_depth
+    from sphwave_cli.case.derived import Derived
     from sphwave_cli.wavemaker.theory import group_speed, piston_transfer
 
     wm = case.wavemaker
     if wm is None or wm.signal != "regular":
         raise ValueError(f"{case.name}: needs a regular wavemaker (signal = 'regular')")
-    g, depth = gravity(case), paddle_depth(case)
+    derived = Derived.from_case(case)
+    g, depth = derived.g, derived.paddle_depth
     omega = 2.0 * math.pi / wm.period
     k = wavenumber(omega, depth, g)
     kh = k * depth
@@ -511,7 +512,7 @@ def regular_wave_analysis(folder, t_to=math.inf):
     (``wavemaker.prediction``), the fitted decay of H1 along the flume, the incident and
     reflected waves by Mansard & Funke over the gauges once the first reflection is back at all
     of them, and the bound/free split of the second harmonic."""
-    from sphwave_cli.wavemaker.prediction import case_prediction
+    from sphwave_cli.setup.wavemaker import case_prediction
 
     case = folder.case
     header, data = folder.gauge("gauges_elevation.csv")

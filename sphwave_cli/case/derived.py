@@ -17,6 +17,11 @@ from sphwave_cli.case.schema import Case
 PADDLE_H_FACTOR_DYNAMIC = 0.3
 
 
+def gravity_magnitude(case: Case) -> float:
+    """|g| of the case (m/s^2); ``Derived.g``."""
+    return math.hypot(*case.fluid.gravity)
+
+
 def bed_level(case: Case) -> float:
     """y of the tank bottom, or of the lowest block without a tank."""
     tank = case.geometry.tank
@@ -34,6 +39,15 @@ def still_water_depth(case: Case) -> float:
     """The still-water depth: the highest block surface above the bed (the wavemaker signals'
     default depth, the water column of the default D and of the c advice)."""
     return still_water_level(case) - bed_level(case)
+
+
+def paddle_depth(case: Case) -> float | None:
+    """The still-water depth the wavemaker's signals and prediction use: ``wavemaker.depth``,
+    else the still-water depth; None without a wavemaker. ``Derived.paddle_depth``."""
+    wm = case.wavemaker
+    if wm is None:
+        return None
+    return wm.depth if wm.depth is not None else still_water_depth(case)
 
 
 def flume_extent(case: Case) -> tuple[float, float]:
@@ -72,8 +86,8 @@ def design_wavelength(case: Case):
     from sphwave_cli.wavemaker.theory import wavenumber
 
     period = design_period(case)
-    g = math.hypot(*case.fluid.gravity)
-    depth = case.wavemaker.depth if case.wavemaker and case.wavemaker.depth else still_water_depth(case)
+    g = gravity_magnitude(case)
+    depth = paddle_depth(case)
     if period is None or not g > 0.0 or not depth > 0.0:
         return None
     return 2.0 * math.pi / wavenumber(2.0 * math.pi / period, depth, g)
@@ -110,6 +124,7 @@ class Derived:
     h_paddle: float | None  # None without a wavemaker
     h_max: float
     g: float  # |gravity|
+    paddle_depth: float | None  # still-water depth at the paddle; None without a wavemaker
     gravity: tuple[float, float]
     bed: float
     still_water_level: float
@@ -131,11 +146,12 @@ class Derived:
         h = p.h_factor * dx
         hp = paddle_h_factor(case)
         h_paddle = hp * dx if hp is not None else None
-        g = math.hypot(*fl.gravity)
+        g = gravity_magnitude(case)
         depth = still_water_depth(case)
         dynamic = bd.model == "dynamic"
         return Derived(
             dx=dx, h=h, h_paddle=h_paddle, h_max=max(h, h_paddle or 0.0), g=g,
+            paddle_depth=paddle_depth(case),
             gravity=(float(fl.gravity[0]), float(fl.gravity[1])), bed=bed_level(case),
             still_water_level=still_water_level(case), still_water_depth=depth,
             r0=(bd.r0 if bd.r0 is not None else dx) if dynamic else None,

@@ -18,7 +18,7 @@ import tomli_w
 
 from sphwave_cli.case import schema
 from sphwave_cli.case.derived import (Derived, damping_extent, design_period, design_wavelength,
-                                      flume_extent, still_water_depth)
+                                      flume_extent, gravity_magnitude, paddle_depth)
 from sphwave_cli.case.schema import GRAVITY, Case
 from sphwave_cli.errors import CaseError
 
@@ -123,7 +123,7 @@ UNDAMPED_STEPS = 15000
 def case_warnings(case: Case) -> list[str]:
     """Advice that does not stop a run (for example a low speed of sound)."""
     out = []
-    g = math.hypot(*case.fluid.gravity) or GRAVITY
+    g = gravity_magnitude(case) or GRAVITY
     height = max(b.height for b in case.geometry.blocks)
     u_max = math.sqrt(2.0 * g * height)
     if case.fluid.c < 10.0 * u_max:
@@ -544,8 +544,8 @@ def _check_absorbers(case: Case, errors: list[str]) -> None:
         elif wm.period is not None and (wm.stroke is None) != (wm.wave_height is None):
             from sphwave_cli.wavemaker.theory import madsen_validity, piston_transfer, wavenumber
 
-            g = math.hypot(*case.fluid.gravity)
-            depth = wm.depth if wm.depth is not None else still_water_depth(case)
+            g = gravity_magnitude(case)
+            depth = paddle_depth(case)
             if g > 0.0 and depth > 0.0:
                 k = wavenumber(2.0 * math.pi / wm.period, depth, g)
                 height = wm.wave_height if wm.wave_height is not None else \
@@ -598,8 +598,8 @@ def _paddle_amplitude(case: Case, errors: list[str], source: str) -> float:
     import numpy as np
 
     wm = case.wavemaker
-    g = math.hypot(*case.fluid.gravity)
-    depth = wm.depth if wm.depth is not None else still_water_depth(case)
+    g = gravity_magnitude(case)
+    depth = paddle_depth(case)
     uses_depth = wm.signal == "spectrum" or (wm.signal == "regular" and wm.wave_height is not None)
     if uses_depth and g == 0.0:
         errors.append(f"fluid.gravity: signal = {wm.signal!r}"

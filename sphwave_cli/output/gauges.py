@@ -171,7 +171,7 @@ def build_gauges(case, scene) -> list[Gauges]:
     if g.energy:
         from sphwave_cli.analysis import mechanical_energy
 
-        g_abs = float(np.hypot(*case.fluid.gravity))
+        g_abs = scene.derived.g
         out.append(Gauges("gauges_energy.csv", ["kinetic", "potential"],
                           lambda sim: list(mechanical_energy(sim, g_abs, scene.bed_y))))
     if case.absorption is not None and case.wavemaker is not None:

@@ -207,12 +207,11 @@ def absorber_for(case, scene, target):
     if ab is None or target is None:
         return None
     from sphwave_cli.case.derived import design_period
-    from sphwave_cli.wavemaker.factory import gravity, paddle_depth
     from sphwave_cli.wavemaker.prediction import LinearPrediction
     from sphwave_cli.wavemaker.signals import RegularSignal
     from sphwave_cli.wavemaker.theory import piston_transfer, stokes_second_harmonic, wavenumber
 
-    depth, g = paddle_depth(case), gravity(case)
+    depth, g = scene.derived.paddle_depth, scene.derived.g
     probe_x = probe_distance(case, scene)
     drift = ab.drift_time if ab.drift_time is not None else DRIFT_PERIODS * design_period(case)
     # eta_T is interpolated between three fixed distances (independent of the run's end time,
@@ -241,12 +240,10 @@ def probe_distance(case, scene) -> float:
     evanescent near field is in the target and the wave's travel to the face is short, but 4 h
     out, so that the probe's kernel does not reach into the paddle's particles (DualSPHysics
     puts its AWAS gauge 4-10 h out)."""
-    from sphwave_cli.wavemaker.factory import paddle_depth
-
     ab = case.absorption
     if ab.probe_x is not None:
         return ab.probe_x
-    return max(PROBE_DEPTH_FRACTION * paddle_depth(case), PROBE_H * scene.derived.h)
+    return max(PROBE_DEPTH_FRACTION * scene.derived.paddle_depth, PROBE_H * scene.derived.h)
 
 
 def max_offset(case, target) -> float:

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 from numba import njit, prange
 
-FLUID = 0
+from sphwave_cli.particles import Kind
 
 
 @njit(cache=True, parallel=True)
@@ -35,7 +35,7 @@ def relax_velocity(kind, x, vx, vy, vx_other, vy_other, x0, length, strength, dt
     docstring). ``vx_other, vy_other`` (Verlet's second velocity chain) are relaxed alike, or
     ``None`` (compiled out); ``vertical = False`` leaves ``vy`` alone."""
     for i in prange(x.shape[0]):
-        if kind[i] != FLUID:
+        if kind[i] != Kind.FLUID:
             continue
         s = (x[i] - x0) / length
         if s <= 0.0:

@@ -75,7 +75,9 @@ def front_errors(folder: Path) -> dict:
     header, data = read_gauge_csv(path)
     if "front_x" not in header or len(data) < 2:
         return {}
-    s = dam_break_scales(resolved_case(folder))
+    from sphwave_cli.case import case_from_dict
+
+    s = dam_break_scales(case_from_dict(resolved_case(folder), source=str(Path(folder) / RESOLVED)))
     if not s["experiment"]:
         return {}
     height = data[:, header.index("column_height")] if "column_height" in header else data[:, 0]

@@ -29,6 +29,8 @@ import numpy as np
 
 from sphwave_cli.analysis import read_experiment
 from sphwave_cli.errors import OutputError
+from sphwave_cli.case.derived import Derived
+from sphwave_cli.case.schema import Case
 from sphwave_cli.output.run_folder import RunFolder, read_gauge_csv, read_run_folder
 
 DEFAULT_SIZE = (1200, 800)  # pixels
@@ -121,7 +123,7 @@ def elevation_prediction(folder: RunFolder, times):
     not): read from the run's ``gauges_elevation_linear.csv`` when it has one, else computed
     from its case at the measured times."""
     from sphwave_cli.errors import SphwaveError
-    from sphwave_cli.wavemaker.prediction import predict_case_gauges
+    from sphwave_cli.setup.wavemaker import predict_case_gauges
 
     if folder.case.wavemaker is None:
         return None, "the case has no [wavemaker]"
@@ -151,21 +153,21 @@ def plot_pressure(path, size=DEFAULT_SIZE):
     return _panels(size, data[:, 0], series, "p (kPa)", "pressure")
 
 
-def dam_break_scales(case: dict) -> dict:
-    """Scales of the dimensionless dam-break variables from a resolved case: column width a,
-    height H0, back face x, gravity g, and whether the column is the experiment's (H0 = 2a,
-    against the tank's back wall)."""
-    block = case["geometry"]["blocks"][0]
-    a, h0, x_back = float(block["width"]), float(block["height"]), float(block["x0"])
-    g = math.hypot(*case["fluid"]["gravity"])
-    tank = case["geometry"].get("tank")
-    dx = float(case["particles"]["dx"])
-    against_wall = tank is None or abs(float(tank["x0"]) - x_back) <= dx
+def dam_break_scales(case: Case) -> dict:
+    """Scales of the dimensionless dam-break variables from a run's case: column width a,
+    height H0, back face x, gravity g (``Derived.g``), and whether the column is the
+    experiment's (H0 = 2a, against the tank's back wall)."""
+    block = case.geometry.blocks[0]
+    a, h0, x_back = float(block.width), float(block.height), float(block.x0)
+    g = Derived.from_case(case).g
+    tank = case.geometry.tank
+    dx = float(case.particles.dx)
+    against_wall = tank is None or abs(float(tank.x0) - x_back) <= dx
     return {"a": a, "H0": h0, "x_back": x_back, "g": g,
             "experiment": against_wall and abs(h0 / a - 2.0) < 0.02}
 
 
-def plot_surge(path, case: dict, size=DEFAULT_SIZE):
+def plot_surge(path, case: Case, size=DEFAULT_SIZE):
     """Figure of ``gauges_surge.csv`` (``front_x`` and/or ``column_height``) in X*, H*, t*."""
     header, data = read_gauge_csv(path)
     s = dam_break_scales(case)
@@ -199,7 +201,7 @@ def wavemaker_motion(folder: RunFolder):
     """((t, x, u), None) of the run's wavemaker, or (None, why not) when it has none or its
     series file cannot be found (looked for where the case was, then in the run folder and
     the current folder)."""
-    from sphwave_cli.wavemaker.factory import paddle_signal
+    from sphwave_cli.setup.wavemaker import paddle_signal
     from sphwave_cli.wavemaker.signals import motion_table
 
     case = folder.case
@@ -261,7 +263,7 @@ def plot_run(out_dir, png_dir=None, size=None) -> tuple[list[Path], list[str]]:
     if min(size) < 100:
         raise OutputError(f"--size {size[0]} {size[1]}: both must be >= 100 pixels")
     folder = read_run_folder(out_dir)
-    case = folder.document
+    case = folder.case
     figures = []
     notes = []
     elevation = out_dir / "gauges_elevation.csv"

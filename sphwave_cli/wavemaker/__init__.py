@@ -1,11 +1,11 @@
-"""The piston wavemaker: wave theory, paddle signals, the case-to-signal factory, the linear
-prediction of the waves it makes.
+"""The piston wavemaker: wave theory, paddle signals, the linear prediction of the waves it
+makes. Pure theory and signals: nothing here knows about cases (``setup.wavemaker`` turns a
+case's ``[wavemaker]`` table into a signal and a prediction).
 
 * ``theory``: dispersion, transfer functions (first order, evanescent modes, Madsen's second
   order), group speed, the JONSWAP spectrum; pure numpy.
 * ``signals``: the paddle motions (segments, regular, series, spectrum), the ramp, sampling
   helpers; pure numpy and scipy.
-* ``factory``: the signal a case asks for (``paddle_signal``), its design period.
 * ``prediction``: the linear-theory elevation at any point of the flume for any signal.
 
 The names of ``theory`` and ``signals`` are importable from here, as they were from the single

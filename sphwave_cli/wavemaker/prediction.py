@@ -32,8 +32,9 @@ How the transform is taken, and why
   offset).
 * **High frequencies.** Components above ``omega_cut`` are dropped: by default three times the
   signal's highest frequency (``signal.max_omega``; content there is the ramp's and blend's
-  tails), and, from a case, no component shorter than ``MIN_WAVELENGTH_DX`` particle spacings
-  (the run cannot carry it). The weight falls from 1 at ``omega_cut / 2`` to 0 at
+  tails), and, from a case (``setup.wavemaker.case_prediction``), no component shorter than
+  ``MIN_WAVELENGTH_DX`` particle spacings (the run cannot carry it). The weight falls from 1 at
+  ``omega_cut / 2`` to 0 at
   ``omega_cut`` as a raised cosine, not as a step, so that the cut does not ring (a brick-wall
   cut spreads a slowly decaying sinc in time, ahead of the front too).
 * **Sampling.** The displacement is sampled every ``sample_dt`` (default 1/200 of the shortest
@@ -61,7 +62,6 @@ from sphwave_cli.wavemaker.theory import (
 EVANESCENT_MODES = 40
 CUT_FACTOR = 3.0          # omega_cut = CUT_FACTOR * signal.max_omega by default
 SAMPLES_PER_PERIOD = 200  # samples of the displacement per shortest period kept
-MIN_WAVELENGTH_DX = 4.0   # from a case: nothing shorter than 4 particle spacings
 RINGING_PERIODS = 10.0    # the taper's response is negligible beyond 10 of its periods
 
 
@@ -192,89 +192,3 @@ class LinearPrediction:
         b = grid[:, j - lo + 1]
         out[pos] = (a * (1.0 - frac) + b * frac).T
         return out
-
-
-def case_prediction(case, case_dir, x=None):
-    """``LinearPrediction`` of a case's wavemaker at the absolute positions ``x`` (default: the
-    elevation gauges). Components shorter than ``MIN_WAVELENGTH_DX`` spacings are dropped.
-
-    Raises
-    ------
-    ValueError
-        No wavemaker, no points, or a point outside the flume (behind the paddle face or
-        beyond the far end): the message names the point.
-    """
-    from sphwave_cli.wavemaker.factory import gravity, paddle_depth, paddle_signal
-
-    if case.wavemaker is None:
-        raise ValueError("the case has no [wavemaker] to predict the waves of")
-    xs = list(case.gauges.elevation_x) if x is None else [float(v) for v in x]
-    if not xs:
-        raise ValueError("no points to predict at: the case has no gauges.elevation_x")
-    for v in xs:
-        _check_point(case, v)
-    signal = paddle_signal(case, case_dir)
-    depth, g = paddle_depth(case), gravity(case)
-    k_max = 2.0 * math.pi / (MIN_WAVELENGTH_DX * case.particles.dx)
-    omega_res = math.sqrt(g * k_max * math.tanh(k_max * depth))
-    omega_cut = min(CUT_FACTOR * float(signal.linear_part().max_omega), omega_res)
-    return LinearPrediction(signal, depth, np.asarray(xs) - case.wavemaker.x0, g=g,
-                            omega_cut=omega_cut), xs
-
-
-
-def predict_case_gauges(case, case_dir, t):
-    """(gauge positions, eta of shape (len(t), n_gauges)) of the case's elevation gauges: the
-    linear prediction where linear theory in the paddle's depth applies, NaN columns at the
-    gauges it refuses (over a beach, see ``case_prediction``), so that the layout stays that of
-    ``gauges_elevation.csv``. None without a wavemaker or gauges."""
-    if case.wavemaker is None or not case.gauges.elevation_x:
-        return None
-    xs = list(case.gauges.elevation_x)
-    ok = []
-    for v in xs:
-        try:
-            _check_point(case, v)
-            ok.append(v)
-        except ValueError:
-            pass
-    eta = np.full((len(t), len(xs)), np.nan)
-    if ok:
-        predictor, _ = case_prediction(case, case_dir, ok)
-        values = predictor.elevation(t)
-        for j, v in enumerate(ok):
-            eta[:, xs.index(v)] = values[:, j]
-    return xs, eta
-
-
-def _check_point(case, v):
-    """ValueError naming the point when linear theory in the paddle's depth does not apply at
-    x = v: outside the flume, or over a wall polyline that rises above the bed."""
-    from sphwave_cli.case.derived import flume_extent
-    from sphwave_cli.wavemaker.factory import paddle_depth
-
-    start, end = flume_extent(case)
-    if not (start < v <= end):
-        raise ValueError(f"the point x = {v:g} m is outside the flume: it must lie in front "
-                         f"of the paddle face x = {start:g} m and not beyond the far end "
-                         f"x = {end:g} m")
-    rise = _bed_rise(case, v)
-    if rise > 1e-3 * paddle_depth(case):
-        raise ValueError(f"the point x = {v:g} m lies over a wall polyline {rise:.3g} m above "
-                         "the bed (a beach?): the prediction is linear theory in the "
-                         "paddle's constant depth")
-
-
-def _bed_rise(case, x):
-    """How far the highest wall polyline with solid below it rises above the tank bed at x (0
-    where none spans x)."""
-    tank = case.geometry.tank
-    bed = tank.y0 if tank is not None else min(b.y0 for b in case.geometry.blocks)
-    top = bed
-    for wall in case.geometry.walls:
-        pts = np.asarray(wall.points, dtype=float)
-        for (x0, y0), (x1, y1) in zip(pts[:-1], pts[1:]):
-            lo, hi = min(x0, x1), max(x0, x1)
-            if lo <= x <= hi and hi > lo:
-                top = max(top, y0 + (y1 - y0) * (x - x0) / (x1 - x0))
-    return top - bed

@@ -22,7 +22,7 @@ from sphwave_cli.output.vtu import read_pvd
 from sphwave_cli.particles import Kind
 from sphwave_cli.run import prepare
 from sphwave_cli.solver.simulation import Simulation
-from sphwave_cli.wavemaker.factory import paddle_signal
+from sphwave_cli.setup.wavemaker import paddle_signal
 
 REGULAR = CASES / "regular_wave.toml"
 DAMBREAK = CASES / "dambreak_coarse.toml"

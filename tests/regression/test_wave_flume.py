@@ -27,7 +27,7 @@ from sphwave_cli.setup.geometry import build_scene, signed_distance
 from sphwave_cli.solver.simulation import Simulation
 from sphwave_cli.wave_analysis import regular_theory, regular_wave_rows
 from sphwave_cli.wavemaker import max_speed
-from sphwave_cli.wavemaker.factory import paddle_signal
+from sphwave_cli.setup.wavemaker import paddle_signal
 
 REGULAR = CASES / "regular_wave.toml"
 IRREGULAR = CASES / "irregular_wave.toml"

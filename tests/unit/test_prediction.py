@@ -267,7 +267,7 @@ def test_a_gauge_over_the_beach_gets_no_prediction_but_keeps_its_column():
     from pathlib import Path
 
     from sphwave_cli.case import load_case
-    from sphwave_cli.wavemaker.prediction import case_prediction, predict_case_gauges
+    from sphwave_cli.setup.wavemaker import case_prediction, predict_case_gauges
 
     cases = Path(__file__).resolve().parents[2] / "cases"
     case = load_case(cases / "regular_wave.toml", ["gauges.elevation_x=[1.5, 8.0, 2.0]"])

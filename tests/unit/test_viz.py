@@ -241,18 +241,17 @@ def test_plot_writes_every_gauge_and_the_wavemaker(gauged_run, tmp_path):
 def test_surge_plot_uses_dimensionless_variables_and_the_experiment(run_dir, tmp_path):
     """The column is the experiment's (a = 1, H0 = 2a, at the back wall), so the front panel
     carries the three digitisations of Koshizuka & Oka (1996) shipped with the package."""
-    import tomllib
     from importlib import resources
 
     from sphwave_cli.analysis import read_experiment
+    from sphwave_cli.output.run_folder import read_run_folder
     from sphwave_cli.viz.plot import dam_break_scales, plot_run
 
     data = (resources.files("sphwave_cli") / "data" / "koshizuka_oka_1996_front.csv").read_text()
     assert data.startswith("# Koshizuka & Oka (1996)")
     exp = read_experiment()
     assert set(exp) == {"dsph", "spj", "pysph"} and exp["pysph"][0].tolist() == [0.0, 1.0]
-    case = tomllib.loads((run_dir / "case.resolved.toml").read_text())
-    s = dam_break_scales(case)
+    s = dam_break_scales(read_run_folder(run_dir).case)
     assert (s["a"], s["H0"], s["x_back"], s["experiment"]) == (1.0, 2.0, 0.0, True)
     written, notes = plot_run(run_dir, tmp_path)
     assert [p.name for p in written] == ["gauges_surge.png"] and notes == []
