@@ -21,7 +21,7 @@ sweep (a few steps of each physics combination) before anything is timed; each t
 loads them from numba's cache, inside its wall time. Writes
 ``bench/accuracy.csv``, ``bench/accuracy.md`` (the table, the orders, the command and the
 machine), ``bench/accuracy_error_vs_time.png`` and ``bench/accuracy_front.png`` (X*(t*) against
-the experiment, as the paper's Fig. 3). Errors (``sphwave_cli.analysis``):
+the experiment, as the paper's Fig. 3). Errors (``sphwave_cli.analysis.flow``):
 
 * front: RMS and max of X*_sim - X*_exp over the Koshizuka & Oka points (digitisations dsph and
   spj) with t* <= 3.2, raw and with the one time shift that fits best (the experiment's gate
@@ -46,7 +46,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 
-from sphwave_cli.analysis import (FRONT_T_STAR_MAX, convergence_order, curve_error,
+from sphwave_cli.analysis.flow import (FRONT_T_STAR_MAX, convergence_order, curve_error,
                                   experiment_front,
                                   dam_break_dimensionless, mechanical_energy)
 from sphwave_cli.machine import machine

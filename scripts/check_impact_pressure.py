@@ -3,7 +3,7 @@
 
 Runs ``cases/lobovsky_h300.toml`` (or reads the folders of earlier runs with ``--from``) and for
 each pressure sensor at the heights of the experiment's sensors 1-4 takes the first-impact peak
-(``sphwave_cli.impact.first_impact_peak``: the largest value within WINDOW = 0.1 s from the
+(``sphwave_cli.analysis.impact.first_impact_peak``: the largest value within WINDOW = 0.1 s from the
 first sample at or above THRESHOLD = 0.1 rho0 g H, H the water depth) of
 
 * the raw signal, as the gauge wrote it (case's output.gauge_interval, 5e-5 s);
@@ -56,7 +56,7 @@ from sphwave_cli.case import load_case
 from sphwave_cli.case.derived import Derived
 from sphwave_cli.case.load import apply_override
 from sphwave_cli.errors import SphwaveError
-from sphwave_cli.impact import (first_impact_peak, lobovsky_h300, moving_average,
+from sphwave_cli.analysis.impact import (first_impact_peak, lobovsky_h300, moving_average,
                                 resample)
 from sphwave_cli.machine import describe_machine
 from sphwave_cli.output.run_folder import read_gauge_csv, read_run_folder

@@ -19,7 +19,7 @@ ramp, then compares
   first reflection from the far end is back at every gauge (a run longer than the case's 13 s
   is needed for it).
 
-The analysis itself is ``sphwave_cli.wave_analysis`` (tested in tests/unit/test_wave_analysis.py);
+The analysis itself is ``sphwave_cli.analysis.waves`` (tested in tests/unit/test_wave_analysis.py);
 this script runs the case, calls it, and writes the report.
 
 The issue's targets are for the gauges 3 to 5 depths from the paddle (marked in the table):
@@ -52,7 +52,7 @@ from sphwave_cli.case import load_case
 from sphwave_cli.errors import SphwaveError
 from sphwave_cli.machine import describe_machine
 from sphwave_cli.output.run_folder import read_run_folder
-from sphwave_cli.wave_analysis import regular_theory, regular_wave_analysis
+from sphwave_cli.analysis.waves import regular_theory, regular_wave_analysis
 
 ROOT = Path(__file__).resolve().parents[1]
 HEIGHT_TOL = 0.10

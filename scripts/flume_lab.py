@@ -3,7 +3,7 @@
 case against its linear prediction.
 
 Each study runs ``sphwave run`` on a shipped case with a few ``--set`` overrides (so the runs
-are exactly the command line's), analyses the gauges with ``sphwave_cli.wave_analysis`` and
+are exactly the command line's), analyses the gauges with ``sphwave_cli.analysis.waves`` and
 writes ``BENCH_DIR/flume_<study>.md`` and ``.json`` (with the commands, the machine and the
 runs' cost) and PNG pictures. The studies:
 
@@ -59,7 +59,7 @@ from sphwave_cli.case import load_case
 from sphwave_cli.errors import SphwaveError
 from sphwave_cli.machine import describe_machine
 from sphwave_cli.output.run_folder import read_run_folder, read_summary
-from sphwave_cli.wave_analysis import (SingularSpacing, beat_variation, correlation_and_lag,
+from sphwave_cli.analysis.waves import (SingularSpacing, beat_variation, correlation_and_lag,
                                        decay_fit, harmonic_amplitudes, peak_period,
                                        reflection_return_time, regular_reflection,
                                        regular_theory, significant_height,
@@ -258,7 +258,7 @@ def study_second_order(lab):
             a2.append(abs(amps[1]))
             z2.append(amps[1])
         ok = np.isfinite(h)
-        from sphwave_cli.wave_analysis import separate_waves
+        from sphwave_cli.analysis.waves import separate_waves
         from sphwave_cli.wavemaker.theory import stokes_second_harmonic, wavenumber
 
         k2 = wavenumber(2 * theory.omega, theory.depth)

@@ -1,6 +1,6 @@
 """Pressure noise of the dam break: the speckle of the pressure field at t = 0.45 s, by model.
 
-The measure (``analysis.pressure_noise``): the RMS over fluid particles of the difference
+The measure (``analysis.flow.pressure_noise``): the RMS over fluid particles of the difference
 between a particle's pressure and the mean over the fluid within 2h of it, in units of
 rho0 g 2a (the column's hydrostatic pressure at the bed). The README's image of the paper's
 model at t = 0.45 s (the surge running along the bed) is the one the measure was made for.
@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 import numpy as np
 
-from sphwave_cli.analysis import pressure_noise
+from sphwave_cli.analysis.flow import pressure_noise
 from sphwave_cli.case import load_case
 from sphwave_cli.machine import describe_machine
 from sphwave_cli.particles import Kind
@@ -107,7 +107,7 @@ def write(out: Path, rows, argv, args):
              f"Command: `python scripts/pressure_noise.py {' '.join(argv)}`  ",
              f"Machine: {describe_machine()}, {args.threads} thread(s)  ",
              "Noise: RMS over the fluid of p minus its mean over the fluid within 2h, over "
-             "rho0 g 2a (`analysis.pressure_noise`).", "",
+             "rho0 g 2a (`analysis.flow.pressure_noise`).", "",
              "| model | what | as run | dx | noise | max density dev now | over the run | steps | "
              "wall s |", "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:

@@ -4,7 +4,7 @@ A linear sloshing mode of a closed tank (``cases/standing_wave.toml``: d = 0.5 m
 a = 0.05 m, T = 1.649 s) is started from linear theory's velocity field and followed for
 several periods, once per ingredient switched. The physical viscous decay of water is
 negligible (gamma = 2 nu k^2 = 8e-6 1/s), so the decay measured is the scheme's own. The decay
-rate gamma is fitted to the peaks of the fluid's kinetic energy (``analysis.standing_wave_decay``)
+rate gamma is fitted to the peaks of the fluid's kinetic energy (``analysis.flow.standing_wave_decay``)
 and reported as the amplitude lost per period and the equivalent viscosity
 nu_eff = gamma / (2 k^2).
 
@@ -26,7 +26,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
-from sphwave_cli.analysis import standing_wave_decay
+from sphwave_cli.analysis.flow import standing_wave_decay
 from sphwave_cli.case import load_case
 from sphwave_cli.case.derived import Derived
 from sphwave_cli.machine import describe_machine

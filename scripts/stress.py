@@ -31,7 +31,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 
-from sphwave_cli.analysis import fluid_inside_walls
+from sphwave_cli.analysis.flow import fluid_inside_walls
 from sphwave_cli.machine import machine
 from sphwave_cli.particles import Kind
 from sphwave_cli.sweep import SweepCase, batch

@@ -16,7 +16,7 @@ PNG: the envelope and the bed along the flume, with the breaking points marked.
 
 The surface is taken from particles (the highest fluid particle in bins of 2 dx), which is what
 a breaking criterion needs (the gauges' fluid-fraction search smooths a jet away). The criteria
-are ``sphwave_cli.analysis.breaking_crests`` and ``overturned_bins`` (unit-tested).
+are ``sphwave_cli.analysis.flow.breaking_crests`` and ``overturned_bins`` (unit-tested).
 """
 from __future__ import annotations
 
@@ -28,7 +28,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 
-from sphwave_cli.analysis import (bed_level, breaking_crests, overturned_bins,
+from sphwave_cli.analysis.flow import (binned_bed_level, breaking_crests, overturned_bins,
                                   surface_profile)
 from sphwave_cli.errors import SphwaveError
 from sphwave_cli.output.run_folder import read_run_folder
@@ -76,7 +76,7 @@ def analyse(run: Path, from_time: float):
             closest[k] = max(closest[k], ratio)
             if ratio >= 1.0:
                 events.append((t, float(centres[k]), "u >= C", ratio, depth, eta_k))
-        depth = still - bed_level(bed, dx)
+        depth = still - binned_bed_level(bed, dx)
         for k in overturned_bins(x, y, kind, edges, dx, still):
             events.append((t, float(centres[k]), "overturning", np.nan, float(depth[k]), float(eta[k])))
     # bins the paddle sweeps (dry in some snapshots) say nothing about the waves
@@ -84,7 +84,7 @@ def analyse(run: Path, from_time: float):
     eta_max[~always], eta_min[~always], closest[~always] = np.nan, np.nan, 0.0
     events = [e for e in events if always[np.searchsorted(edges, e[1]) - 1]]
     return dict(dx=dx, still=still, centres=centres, eta_max=eta_max, eta_min=eta_min, closest=closest,
-                bed=bed_level(bed_top, dx), events=events,
+                bed=binned_bed_level(bed_top, dx), events=events,
                 times=(entries[0][0], entries[-1][0]))
 
 

@@ -17,7 +17,7 @@ class Kind(IntEnum):
 
 
 @dataclass
-class Particles:
+class ParticleArrays:
     """Per-particle arrays, all of length N. ``ids`` is the index at creation: the solver keeps
     particles sorted by cell for memory locality, and output is written in ``ids`` order."""
 
@@ -46,14 +46,14 @@ class Particles:
         return int(np.count_nonzero(self.kind == kind))
 
     @staticmethod
-    def concatenate(parts: list["Particles"]) -> "Particles":
-        arrays = {f.name: np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(Particles)}
+    def concatenate(parts: list["ParticleArrays"]) -> "ParticleArrays":
+        arrays = {f.name: np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(ParticleArrays)}
         arrays["ids"] = np.arange(len(arrays["x"]), dtype=np.int64)
-        return Particles(**arrays)
+        return ParticleArrays(**arrays)
 
     @staticmethod
-    def block(x, y, kind: Kind, mass: float, h: float, rho) -> "Particles":
+    def block(x, y, kind: Kind, mass: float, h: float, rho) -> "ParticleArrays":
         n = len(x)
-        return Particles(x=x, y=y, vx=np.zeros(n), vy=np.zeros(n), rho=np.broadcast_to(rho, (n,)),
+        return ParticleArrays(x=x, y=y, vx=np.zeros(n), vy=np.zeros(n), rho=np.broadcast_to(rho, (n,)),
                          mass=np.full(n, mass), h=np.full(n, h), kind=np.full(n, int(kind)),
                          ids=np.arange(n))

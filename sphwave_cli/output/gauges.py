@@ -10,7 +10,7 @@
   particles (the dynamic boundary keeps fluid near r0 ~ dx from them);
 * dam-break column height: the same on vertical lines dx/2 to 3 dx from the back wall;
 * pressure at points: Shepard-normalised kernel interpolation over fluid neighbours;
-* wall pressure sensors: that pressure averaged over a sensor's circular face (``PressureSensor``).
+* wall pressure sensors: that pressure averaged over a sensor's circular face (``SensorProbe``).
 """
 from __future__ import annotations
 
@@ -53,7 +53,7 @@ class _Line:
         return self.origin + frac * (self.end - self.origin)  # NaN-safe: NaN propagates
 
 
-class PressureSensor:
+class SensorProbe:
     r"""A pressure transducer flush with a wall: the SPH pressure averaged over its circular face.
 
     The flow is 2D, the same across the tank's breadth, so over a disc of radius R centred on
@@ -118,14 +118,14 @@ def _max_of(values):
     return max(values) if values else float("nan")
 
 
-class Gauges:
+class GaugeSeries:
     """The gauges of one CSV file: column names and a ``measure(sim)`` giving one row."""
 
     def __init__(self, filename, columns, measure):
         self.filename, self.columns, self.measure = filename, columns, measure
 
 
-def build_gauges(case, scene) -> list[Gauges]:
+def build_gauges(case, scene) -> list[GaugeSeries]:
     """Every gauge the case asks for, grouped by output file."""
     g = case.gauges
     dx = scene.derived.dx
@@ -145,14 +145,14 @@ def build_gauges(case, scene) -> list[Gauges]:
         surge_cols.append("column_height")
         surge.append(lambda sim: _max_of([line.crossing(sim)[1] for line in backs]) - scene.bed_y)
     if surge:
-        out.append(Gauges("gauges_surge.csv", surge_cols, lambda sim: [m(sim) for m in surge]))
+        out.append(GaugeSeries("gauges_surge.csv", surge_cols, lambda sim: [m(sim) for m in surge]))
     if g.elevation_x:
         datum = g.datum if g.datum is not None else scene.derived.still_water_level
         lines = [_Line(x, ymax, x, ymin, ds) for x in g.elevation_x]
-        out.append(Gauges("gauges_elevation.csv", [elevation_column(x) for x in g.elevation_x],
+        out.append(GaugeSeries("gauges_elevation.csv", [elevation_column(x) for x in g.elevation_x],
                           lambda sim: [float(line.crossing(sim)[1]) - datum for line in lines]))
     if g.pressure_sensors:
-        sensors = [PressureSensor(s.x, s.y, s.diameter, s.normal, s.offset, scene.derived.h)
+        sensors = [SensorProbe(s.x, s.y, s.diameter, s.normal, s.offset, scene.derived.h)
                    for s in g.pressure_sensors]
         px = np.concatenate([s.px for s in sensors])
         py = np.concatenate([s.py for s in sensors])
@@ -162,20 +162,20 @@ def build_gauges(case, scene) -> list[Gauges]:
             p = np.split(sample(sim, px, py)[1], cuts)
             return [s.average(ps) for s, ps in zip(sensors, p)]
 
-        out.append(Gauges("gauges_sensors.csv",
+        out.append(GaugeSeries("gauges_sensors.csv",
                           [f"p_sensor{i + 1}" for i in range(len(sensors))], read_sensors))
     if g.pressure_points:
         pts = np.asarray(g.pressure_points, float)
-        out.append(Gauges("gauges_pressure.csv", [f"p_x{x:g}_y{y:g}" for x, y in pts],
+        out.append(GaugeSeries("gauges_pressure.csv", [f"p_x{x:g}_y{y:g}" for x, y in pts],
                           lambda sim: sample(sim, pts[:, 0], pts[:, 1])[1].tolist()))
     if g.energy:
-        from sphwave_cli.analysis import mechanical_energy
+        from sphwave_cli.analysis.flow import mechanical_energy
 
         g_abs = scene.derived.g
-        out.append(Gauges("gauges_energy.csv", ["kinetic", "potential"],
+        out.append(GaugeSeries("gauges_energy.csv", ["kinetic", "potential"],
                           lambda sim: list(mechanical_energy(sim, g_abs, scene.bed_y))))
     if case.absorption is not None and case.wavemaker is not None:
-        out.append(Gauges("gauges_paddle.csv", PADDLE_COLUMNS, _paddle_row))
+        out.append(GaugeSeries("gauges_paddle.csv", PADDLE_COLUMNS, _paddle_row))
     return out
 
 
@@ -193,7 +193,7 @@ class GaugeWriter:
     """Samples every gauge on its schedule and keeps each CSV complete on disk: the whole file
     is rewritten atomically at most every ``flush_seconds`` of wall time and at the end."""
 
-    def __init__(self, out_dir, gauges: list[Gauges], interval, flush_seconds=5.0, rows=None):
+    def __init__(self, out_dir, gauges: list[GaugeSeries], interval, flush_seconds=5.0, rows=None):
         self.out_dir = Path(out_dir)
         self.gauges = gauges
         self.schedule = TimeInterval(interval)

@@ -22,7 +22,7 @@ import numpy as np
 from sphwave_cli.case.derived import Derived
 from sphwave_cli.case.schema import Case
 from sphwave_cli.errors import CaseError
-from sphwave_cli.particles import Kind, Particles
+from sphwave_cli.particles import Kind, ParticleArrays
 from sphwave_cli.sph.eos import tait_density
 
 
@@ -30,7 +30,7 @@ from sphwave_cli.sph.eos import tait_density
 class Scene:
     """The particles of a case, the case's derived values, and the lengths of the layout."""
 
-    particles: Particles
+    particles: ParticleArrays
     derived: Derived
     bounds: tuple[float, float, float, float]  # xmin, xmax, ymin, ymax: leaving it is escaping
     grid_bounds: tuple[float, float, float, float]  # the cell grid (particles above it are
@@ -40,7 +40,7 @@ class Scene:
 
 
 def build_scene(case: Case, paddle_travel: tuple[float, float] = (0.0, 0.0)) -> Scene:
-    """Particles of the whole case. ``paddle_travel`` = (min, max) displacement of the paddle,
+    """The particles of the whole case. ``paddle_travel`` = (min, max) displacement of the paddle,
     so that the floor extends under every position it takes. Raises ``CaseError`` (key paths,
     no file name: the caller adds it) for a block left without fluid by the wall polylines."""
     derived = Derived.from_case(case)
@@ -70,7 +70,7 @@ def build_scene(case: Case, paddle_travel: tuple[float, float] = (0.0, 0.0)) -> 
                             "of the wall polylines is removed")
         surface = b.surface if b.surface is not None else b.y0 + b.height
         pressure = rho0 * g * np.maximum(surface - xy[:, 1], 0.0)
-        fluid_parts.append(Particles.block(xy[:, 0], xy[:, 1], Kind.FLUID, mass, h,
+        fluid_parts.append(ParticleArrays.block(xy[:, 0], xy[:, 1], Kind.FLUID, mass, h,
                                            tait_density(pressure, rho0, c, gamma)))
         surfaces.append((b.x0, b.x0 + b.width, surface))
 
@@ -80,15 +80,15 @@ def build_scene(case: Case, paddle_travel: tuple[float, float] = (0.0, 0.0)) -> 
             geo.blocks[0].height, case.standing_wave.amplitude, case.standing_wave.mode, g)
 
     wall_p = _wall_pressure(wall_xy, surfaces, rho0 * g, reach=2 * h + 10 * dx)
-    parts = fluid_parts + [Particles.block(wall_xy[:, 0], wall_xy[:, 1], Kind.WALL, mass, h,
+    parts = fluid_parts + [ParticleArrays.block(wall_xy[:, 0], wall_xy[:, 1], Kind.WALL, mass, h,
                                            tait_density(wall_p, rho0, c, gamma))]
 
     if case.wavemaker is not None:
         paddle = paddle_particles(case, dx)
         p_pad = rho0 * g * np.maximum(derived.still_water_level - paddle[:, 1], 0.0)
-        parts.append(Particles.block(paddle[:, 0], paddle[:, 1], Kind.PADDLE, mass,
+        parts.append(ParticleArrays.block(paddle[:, 0], paddle[:, 1], Kind.PADDLE, mass,
                                      derived.h_paddle, tait_density(p_pad, rho0, c, gamma)))
-    particles = Particles.concatenate(parts)
+    particles = ParticleArrays.concatenate(parts)
 
     water_level = derived.still_water_level
     height = geo.tank.height if geo.tank is not None else float(np.ptp(particles.y))

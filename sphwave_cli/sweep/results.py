@@ -9,7 +9,7 @@ numbers are the same wherever and however the run went:
   surface not found, left out);
 * a dam break whose column has the experiment's shape (``viz.plot.dam_break_scales``): the
   surge-front error in X* against Koshizuka & Oka (1996) for t* <= 3.2, raw and with the one
-  time shift that fits best (``analysis.curve_error``, ``analysis.best_shift``).
+  time shift that fits best (``analysis.flow.curve_error``, ``analysis.flow.best_shift``).
 """
 from __future__ import annotations
 
@@ -65,7 +65,7 @@ def gauge_statistics(folder: Path) -> dict:
 
 def front_errors(folder: Path) -> dict:
     """Surge-front errors of a dam break with the experiment's column (else {})."""
-    from sphwave_cli.analysis import (FRONT_T_STAR_MAX, best_shift, curve_error,
+    from sphwave_cli.analysis.flow import (FRONT_T_STAR_MAX, best_shift, curve_error,
                                       dam_break_dimensionless, experiment_front)
     from sphwave_cli.viz.plot import dam_break_scales
 

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sphwave_cli.analysis import read_experiment
+from sphwave_cli.analysis.flow import read_experiment
 from sphwave_cli.errors import OutputError
 from sphwave_cli.case.derived import Derived
 from sphwave_cli.case.schema import Case
@@ -90,10 +90,10 @@ def plot_elevation(path, size=DEFAULT_SIZE, prediction=None):
 
 
 def plot_elevation_spectra(path, size=DEFAULT_SIZE, prediction=None):
-    """Figure of the variance density spectrum (Welch; ``wave_analysis.spectrum``) of each
+    """Figure of the variance density spectrum (Welch; ``analysis.waves.spectrum``) of each
     elevation gauge, with the prediction's beside it (when given). The axis spans three times
     the frequency of the measured peak."""
-    from sphwave_cli.wave_analysis import spectrum
+    from sphwave_cli.analysis.waves import spectrum
 
     header, data = read_gauge_csv(path)
     n = len(header) - 1

@@ -8,7 +8,7 @@ import pytest
 
 from sphwave_cli import pinning
 from conftest import CASES
-from sphwave_cli.analysis import experiment_front
+from sphwave_cli.analysis.flow import experiment_front
 from sphwave_cli.case import load_case
 from sphwave_cli.output.gauges import build_gauges, sample
 from sphwave_cli.setup.geometry import build_scene

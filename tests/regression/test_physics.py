@@ -60,7 +60,7 @@ def test_coarse_dam_break_front_behind_ritter_and_near_the_experiment(coarse_rec
     2 sqrt(g H) with H = 2a) at t = 0.1 .. 0.4 s, and within 20 % of Koshizuka & Oka's
     measured front (shipped in sphwave_cli/data; SPH runs ahead of the experiment, whose gate
     takes time to open: +15 % at most at dx = a/25, measured). The column only falls."""
-    from sphwave_cli.analysis import experiment_front
+    from sphwave_cli.analysis.flow import experiment_front
 
     exp = experiment_front()
     a = 1.0

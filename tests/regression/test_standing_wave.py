@@ -16,7 +16,7 @@ import math
 import pytest
 
 from conftest import CASES
-from sphwave_cli.analysis import standing_wave_decay
+from sphwave_cli.analysis.flow import standing_wave_decay
 from sphwave_cli.case import load_case
 from sphwave_cli.output.run_folder import read_gauge_csv
 from sphwave_cli.run import run_case
@@ -51,7 +51,7 @@ def test_the_wave_model_keeps_the_standing_wave(tmp_path):
     assert decay.peaks >= 3
     assert 0.0 <= decay.per_period < MAX_DECAY_PER_PERIOD, decay
     # the kinetic energy peaks twice a period: its mean peak spacing is T/2 of linear theory
-    from sphwave_cli.analysis import oscillation_peaks
+    from sphwave_cli.analysis.flow import oscillation_peaks
 
     tp, ep = oscillation_peaks(data[:, 0], data[:, 1])
     tp = tp[(tp > 0.1 * period) & (ep > 0.5 * ep.max())]  # not the acoustic ripple at the troughs

@@ -5,7 +5,7 @@ wavemaker input is one keyed line with exit code 2.
 
 The wave run is a coarse, shortened version of cases/regular_wave.toml (dx = d/10, flat bed
 4.5 m, 1:5 beach, 7 s); scripts/check_regular_wave.py is the long check at the case's
-resolution (bench/regular_wave.md). The analysis is sphwave_cli.wave_analysis's.
+resolution (bench/regular_wave.md). The analysis is sphwave_cli.analysis.waves's.
 """
 import json
 import math
@@ -25,7 +25,7 @@ from sphwave_cli.particles import Kind
 from sphwave_cli.run import prepare
 from sphwave_cli.setup.geometry import build_scene, signed_distance
 from sphwave_cli.solver.simulation import Simulation
-from sphwave_cli.wave_analysis import regular_theory, regular_wave_rows
+from sphwave_cli.analysis.waves import regular_theory, regular_wave_rows
 from sphwave_cli.wavemaker import max_speed
 from sphwave_cli.setup.wavemaker import paddle_signal
 

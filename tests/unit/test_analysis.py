@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from sphwave_cli.analysis import (FRONT_T_STAR_MAX, best_shift, convergence_order, curve_error,
+from sphwave_cli.analysis.flow import (FRONT_T_STAR_MAX, best_shift, convergence_order, curve_error,
                                   dam_break_dimensionless, experiment_front, read_experiment)
 
 
@@ -60,7 +60,7 @@ def test_dimensionless_variables():
 
 def test_fluid_inside_walls_counts_only_crossed_particles(tmp_path):
     from conftest import CASES
-    from sphwave_cli.analysis import fluid_inside_walls
+    from sphwave_cli.analysis.flow import fluid_inside_walls
     from sphwave_cli.case import load_case
     from sphwave_cli.setup.geometry import build_scene
     from sphwave_cli.solver.simulation import Simulation
@@ -117,7 +117,7 @@ class TestBreaking:
         return x, y, kind, edges
 
     def test_flat_still_water_has_no_breaking(self):
-        from sphwave_cli.analysis import breaking_crests, overturned_bins, surface_profile
+        from sphwave_cli.analysis.flow import breaking_crests, overturned_bins, surface_profile
         x, y, kind, edges = self.water(lambda x: self.STILL)
         top, bed = surface_profile(x, y, kind, edges)
         assert np.nanmax(np.abs(top - self.STILL)) < self.DX
@@ -126,7 +126,7 @@ class TestBreaking:
         assert breaking_crests(x, y, 0 * x, kind, edges, self.DX, self.STILL) == []
 
     def test_crest_faster_than_sqrt_g_depth_breaks(self):
-        from sphwave_cli.analysis import breaking_crests
+        from sphwave_cli.analysis.flow import breaking_crests
         crest = lambda x: self.STILL + 0.1 * math.exp(-((x - 1.0) / 0.15) ** 2)
         x, y, kind, edges = self.water(crest)
         c = math.sqrt(9.81 * (self.STILL + 0.1))
@@ -140,7 +140,7 @@ class TestBreaking:
         assert depth == pytest.approx(self.STILL, abs=1e-9)
 
     def test_a_jet_over_air_is_overturning(self):
-        from sphwave_cli.analysis import overturned_bins
+        from sphwave_cli.analysis.flow import overturned_bins
         x, y, kind, edges = self.water(lambda x: self.STILL)
         # a blob of fluid 0.15 m above the surface at x = 1.0-1.1 m (a plunging jet)
         jx, jy = np.meshgrid(np.arange(1.0, 1.1, self.DX), np.arange(0.65, 0.7, self.DX))
@@ -156,7 +156,7 @@ def test_pressure_noise_of_a_smooth_and_a_checkerboard_field():
     away from the edges); a checkerboard +-A about it reads 8A/7: within 0.026 of a 0.01 lattice
     lie 21 points, 9 of a particle's own colour and 12 of the other, so the neighbourhood mean
     is offset by -3A/21 from the smooth field and each particle differs from it by 8A/7."""
-    from sphwave_cli.analysis import pressure_noise
+    from sphwave_cli.analysis.flow import pressure_noise
 
     dx = 0.01
     x, y = np.meshgrid(np.arange(60) * dx, np.arange(80) * dx)

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from sphwave_cli.impact import first_impact_peak, lobovsky_h300, moving_average, resample
+from sphwave_cli.analysis.impact import first_impact_peak, lobovsky_h300, moving_average, resample
 
 DT = 1e-5
 

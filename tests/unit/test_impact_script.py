@@ -12,7 +12,7 @@ import tomli_w
 
 from conftest import CASES, ROOT
 from sphwave_cli.case import load_case, to_toml
-from sphwave_cli.impact import lobovsky_h300
+from sphwave_cli.analysis.impact import lobovsky_h300
 
 
 def _load_script():

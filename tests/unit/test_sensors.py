@@ -1,4 +1,4 @@
-"""Wall pressure sensors ([[gauges.pressure_sensors]], output/gauges.py PressureSensor): the
+"""Wall pressure sensors ([[gauges.pressure_sensors]], output/gauges.py SensorProbe): the
 face quadrature against the moments of a disc, the nodes where they belong, hydrostatic
 pressure on the side walls of a still tank, and bad input as one keyed line with exit code 2."""
 import math
@@ -9,7 +9,7 @@ import pytest
 from conftest import CASES, run_cli
 from sphwave_cli.case import case_from_dict, load_case
 from sphwave_cli.errors import CaseError
-from sphwave_cli.output.gauges import PressureSensor, build_gauges
+from sphwave_cli.output.gauges import SensorProbe, build_gauges
 from sphwave_cli.setup.geometry import build_scene
 from sphwave_cli.solver.simulation import Simulation
 
@@ -22,7 +22,7 @@ def test_face_average_is_the_disc_average():
     and R^4/5); exact for any number of nodes n >= 3 (degree <= 2n - 1), here the 13 of the
     impact case's 4.2 mm face at h = 5.2 mm."""
     R = 0.0021
-    s = PressureSensor(1.0, 0.5, 2 * R, [-1.0, 0.0], 0.0, h=0.0052)
+    s = SensorProbe(1.0, 0.5, 2 * R, [-1.0, 0.0], 0.0, h=0.0052)
     along = s.py - 0.5
     assert len(s.px) == 13
     assert s.average(np.ones_like(along)) == pytest.approx(1.0, rel=1e-14)
@@ -34,11 +34,11 @@ def test_face_average_is_the_disc_average():
 def test_nodes_lie_across_the_normal_at_the_offset():
     """On a floor (normal up) the face runs along x at the offset above; on a sloping wall the
     nodes are perpendicular to the normal and span less than the diameter."""
-    s = PressureSensor(2.0, 0.1, 0.01, [0.0, 1.0], 0.003, h=0.005)
+    s = SensorProbe(2.0, 0.1, 0.01, [0.0, 1.0], 0.003, h=0.005)
     np.testing.assert_allclose(s.py, 0.103, rtol=1e-15)
     assert np.all(np.abs(s.px - 2.0) < 0.005) and np.ptp(s.px) > 0.008
     n = np.array([-0.6, 0.8])
-    tilted = PressureSensor(1.0, 1.0, 0.02, n, 0.0, h=0.01)
+    tilted = SensorProbe(1.0, 1.0, 0.02, n, 0.0, h=0.01)
     d = np.column_stack([tilted.px - 1.0, tilted.py - 1.0])
     np.testing.assert_allclose(d @ n, 0.0, atol=1e-15)
     assert np.hypot(d[:, 0], d[:, 1]).max() < 0.01
@@ -48,9 +48,9 @@ def test_more_nodes_for_a_face_wider_than_h():
     """Nine nodes at least, and at least 16 per h of diameter: a 20 mm face with h = 5.2 mm
     gets ceil(16 * 20 / 5.2) = 62, the 4.2 mm face of the impact case ceil(16 * 4.2 / 5.2) =
     13."""
-    assert len(PressureSensor(0, 0, 0.02, [1.0, 0.0], 0.0, h=0.0052).px) == 62
-    assert len(PressureSensor(0, 0, 0.0042, [1.0, 0.0], 0.0, h=0.0052).px) == 13
-    assert len(PressureSensor(0, 0, 0.0042, [1.0, 0.0], 0.0, h=0.013).px) == 9
+    assert len(SensorProbe(0, 0, 0.02, [1.0, 0.0], 0.0, h=0.0052).px) == 62
+    assert len(SensorProbe(0, 0, 0.0042, [1.0, 0.0], 0.0, h=0.0052).px) == 13
+    assert len(SensorProbe(0, 0, 0.0042, [1.0, 0.0], 0.0, h=0.013).px) == 9
 
 
 @pytest.fixture

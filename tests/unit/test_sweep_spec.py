@@ -190,7 +190,7 @@ def test_stale_key_names_the_changed_setting(tmp_path):
 def test_gauge_statistics_and_front_errors_from_a_folder(tmp_path):
     """A surge gauge that follows the experiment 0.1 a ahead: front RMS and max 0.1 exactly
     (X* at the experiment's own times; shift search over t* would only pull it closer)."""
-    from sphwave_cli.analysis import FRONT_T_STAR_MAX, experiment_front
+    from sphwave_cli.analysis.flow import FRONT_T_STAR_MAX, experiment_front
     from sphwave_cli.case import load_case, to_toml
     from sphwave_cli.sweep.results import case_results
 

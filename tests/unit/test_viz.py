@@ -243,7 +243,7 @@ def test_surge_plot_uses_dimensionless_variables_and_the_experiment(run_dir, tmp
     carries the three digitisations of Koshizuka & Oka (1996) shipped with the package."""
     from importlib import resources
 
-    from sphwave_cli.analysis import read_experiment
+    from sphwave_cli.analysis.flow import read_experiment
     from sphwave_cli.output.run_folder import read_run_folder
     from sphwave_cli.viz.plot import dam_break_scales, plot_run
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from sphwave_cli.wave_analysis import (
+from sphwave_cli.analysis.waves import (
     SingularSpacing,
     beat_variation,
     correlation_and_lag,

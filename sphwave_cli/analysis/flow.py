@@ -132,7 +132,7 @@ def surface_profile(x, y, kind, edges):
     return top, bed
 
 
-def bed_level(bed_top, dx):
+def binned_bed_level(bed_top, dx):
     """The bed line under each bin from ``surface_profile``'s highest wall particle, which lies
     dx/2 below it; a bin with no wall particle has its bed at y = 0."""
     return np.where(np.isnan(bed_top), 0.0, bed_top + 0.5 * dx)
@@ -174,7 +174,7 @@ def breaking_crests(x, y, vx, kind, edges, dx, still_level, g=9.81, threshold=1.
     breaking ones; 0: every crest, to see how close to breaking they come)."""
     top, bed = surface_profile(x, y, kind, edges)
     eta = top - still_level
-    depth = still_level - bed_level(bed, dx)
+    depth = still_level - binned_bed_level(bed, dx)
     fluid = kind == Kind.FLUID
     b = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, len(top) - 1)
     out = []
