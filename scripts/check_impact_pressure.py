@@ -42,7 +42,6 @@ import shlex
 import subprocess
 import sys
 import time
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -54,7 +53,7 @@ import tomli_w
 
 from sphwave_cli.case import load_case
 from sphwave_cli.case.derived import Derived
-from sphwave_cli.case.load import apply_override
+from sphwave_cli.case.parse import apply_override, read_case_file
 from sphwave_cli.errors import SphwaveError
 from sphwave_cli.analysis.impact import (first_impact_peak, lobovsky_h300, moving_average,
                                 resample)
@@ -329,7 +328,7 @@ def plot(path, runs):
 def offsets_case(case_path, overrides, offsets, out_dir):
     """A copy of the case (overrides applied) whose sensors are repeated at each offset (in
     units of dx), written into the run folder; returns its path."""
-    raw = tomllib.loads(Path(case_path).read_text())
+    raw = read_case_file(case_path)
     for item in overrides:
         apply_override(raw, item, case_path)
     dx = float(raw["particles"]["dx"])

@@ -166,7 +166,7 @@ def test_long_undamped_run_warns_and_damping_silences_it():
     UNDAMPED_STEPS with no density filter and neither damping term gets a warning; a short one,
     or one with the default Shepard filter or either term, does not."""
     from sphwave_cli.case import case_warnings
-    from sphwave_cli.case.load import UNDAMPED_STEPS
+    from sphwave_cli.case.checks import UNDAMPED_STEPS
 
     printed = ["physics.density_filter=none"]
     paper = load_case(CASES / "dambreak.toml", printed)

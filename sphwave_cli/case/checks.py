@@ -1,0 +1,453 @@
+"""Checks across keys of a built ``Case``: the fluid inside the tank, the paddle and gauges
+inside the flume, the signal's data, the absorbers' needs, the model's combination, the scales
+the run can hold; and ``case_warnings``, advice that does not stop a run.
+"""
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+from sphwave_cli.case import schema
+from sphwave_cli.case.derived import (Derived, damping_extent, design_period, design_wavelength,
+                                      flume_extent, gravity_magnitude, paddle_depth)
+from sphwave_cli.case.schema import GRAVITY, Case
+from sphwave_cli.case.validate import field_meta, short_repr
+
+
+# Steps after which the paper's model (no artificial viscosity, no density diffusion) shows
+# growing acoustic noise: energy gained by the dam break, still water churning (measured,
+# scripts/bench_accuracy.py and scripts/stress.py).
+UNDAMPED_STEPS = 15000
+
+
+def case_warnings(case: Case) -> list[str]:
+    """Advice that does not stop a run (for example a low speed of sound)."""
+    out = []
+    g = gravity_magnitude(case) or GRAVITY
+    height = max(b.height for b in case.geometry.blocks)
+    u_max = math.sqrt(2.0 * g * height)
+    if case.fluid.c < 10.0 * u_max:
+        out.append(f"fluid.c = {case.fluid.c:g} m/s is below 10x the estimated largest speed "
+                   f"sqrt(2 g H) = {u_max:.3g} m/s: expect density errors above 1 %")
+    ph = case.physics
+    # the acoustic step at rest, Eq. 12: a lower bound on the steps the run takes
+    steps = case.end_time * case.fluid.c / (case.time.cfl_sound * case.particles.h_factor
+                                            * case.particles.dx)
+    undamped = (ph.density_filter == "none" and ph.density_diffusion == 0.0
+                and ph.artificial_alpha == 0.0)
+    if steps > UNDAMPED_STEPS and undamped:
+        out.append(f"this run takes at least {steps:,.0f} steps with physics.density_filter = "
+                   "\"none\" and neither physics.density_diffusion nor physics.artificial_alpha: "
+                   "the paper's model as printed does not damp acoustic noise, which grows with "
+                   "the number of steps (measured: the dam break gained 3 % of its energy in "
+                   "16 800 steps and 16 % in 30 100; docs/physics.md); for long or fine runs "
+                   "keep the default physics.density_filter = \"mls\"")
+    return out
+
+
+def check_consistency(case: Case, errors: list[str], source: str = "<case>") -> None:
+    """Checks across keys: fluid inside the tank, paddle inside, gauges inside, signal data."""
+    geo = case.geometry
+    dx = case.particles.dx
+    tank = geo.tank
+    if tank is None and not geo.walls:
+        errors.append("geometry: needs a tank or at least one wall polyline to hold the fluid")
+    for i, b in enumerate(geo.blocks):
+        where = f"geometry.blocks[{i}]"
+        if b.width < dx or b.height < dx:
+            errors.append(f"{where}: smaller than one particle spacing dx = {dx:g} m")
+        if tank is not None:
+            eps = 1e-9 * max(tank.width, tank.height)
+            inside = (b.x0 >= tank.x0 - eps and b.y0 >= tank.y0 - eps
+                      and b.x0 + b.width <= tank.x0 + tank.width + eps
+                      and b.y0 + b.height <= tank.y0 + tank.height + eps)
+            if not inside:
+                errors.append(
+                    f"{where}: fluid [{b.x0:g}, {b.x0 + b.width:g}] x [{b.y0:g}, {b.y0 + b.height:g}] "
+                    f"is outside or overlaps the walls of the tank [{tank.x0:g}, "
+                    f"{tank.x0 + tank.width:g}] x [{tank.y0:g}, {tank.y0 + tank.height:g}]")
+        if b.surface is not None and b.surface < b.y0:
+            errors.append(f"{where}.surface: must be >= the block bottom y0 = {b.y0:g}, got {b.surface:g}")
+    for i, w in enumerate(geo.walls):
+        pts = w.points
+        for k in range(len(pts) - 1):
+            if math.dist(pts[k], pts[k + 1]) < 0.5 * dx:
+                errors.append(f"geometry.walls[{i}].points: points {k} and {k + 1} are closer than dx/2")
+    if tank is not None:
+        x_lo, x_hi = tank.x0, tank.x0 + tank.width
+        for x in case.gauges.elevation_x:
+            if not x_lo <= x <= x_hi:
+                errors.append(f"gauges.elevation_x: gauge at x = {x:g} is outside the tank "
+                              f"[{x_lo:g}, {x_hi:g}]")
+        for p in case.gauges.pressure_points:
+            if not (x_lo <= p[0] <= x_hi and tank.y0 <= p[1] <= tank.y0 + tank.height):
+                errors.append(f"gauges.pressure_points: probe at ({p[0]:g}, {p[1]:g}) is outside the tank")
+    _check_pressure_sensors(case, errors)
+    if case.output.gauge_interval > case.end_time:
+        errors.append(f"output.gauge_interval: must be <= end_time = {case.end_time:g} s")
+    if case.wavemaker is not None:
+        _check_wavemaker(case, errors, source)
+    if case.standing_wave is not None:
+        _check_standing_wave(case, errors)
+    if not errors:
+        _check_absorbers(case, errors)
+    _check_name(case.name, errors)
+    _check_model(case, errors)
+    _check_scales(case, errors, source)
+
+
+# How far from 1 the length of a sensor's normal may be (TOML decimals such as [-0.7071068,
+# 0.7071068] are unit to 1e-7)
+UNIT_NORMAL_TOLERANCE = 1e-6
+
+
+def _check_pressure_sensors(case: Case, errors: list[str]) -> None:
+    """Each sensor's normal is a unit vector; with a tank, its face (both ends) and the points
+    it samples (``offset`` along the normal) lie inside the tank."""
+    tank = case.geometry.tank
+    for i, s in enumerate(case.gauges.pressure_sensors):
+        where = f"gauges.pressure_sensors[{i}]"
+        length = math.hypot(*s.normal)
+        if not abs(length - 1.0) <= UNIT_NORMAL_TOLERANCE:
+            errors.append(f"{where}.normal: must be a unit vector pointing into the fluid, e.g. "
+                          f"[-1, 0] on a right-hand wall; got {s.normal} (length {length:g})")
+            continue
+        if tank is None:
+            continue
+        nx, ny = s.normal
+        half = 0.5 * s.diameter
+        ends = [(s.x - half * ny, s.y + half * nx), (s.x + half * ny, s.y - half * nx)]
+        ends += [(ex + s.offset * nx, ey + s.offset * ny) for ex, ey in ends]
+        eps = 1e-9 * max(tank.width, tank.height)
+        x_lo, x_hi, y_lo, y_hi = tank.x0, tank.x0 + tank.width, tank.y0, tank.y0 + tank.height
+        if not all(x_lo - eps <= ex <= x_hi + eps and y_lo - eps <= ey <= y_hi + eps
+                   for ex, ey in ends):
+            errors.append(f"{where}: the face of diameter {s.diameter:g} m centred at ({s.x:g}, "
+                          f"{s.y:g}) (sampled {s.offset:g} m along the normal {s.normal}) reaches "
+                          f"outside the tank [{x_lo:g}, {x_hi:g}] x [{y_lo:g}, {y_hi:g}]")
+
+
+def _check_wavemaker(case: Case, errors: list[str], source: str = "<case>") -> None:
+    wm = case.wavemaker
+    need = {"segments": ("t_start", "amplitude", "omega"), "regular": ("period",),
+            "series": ("file",), "spectrum": ("hs", "tp")}[wm.signal]
+    for key in need:
+        value = getattr(wm, key)
+        if value is None or value == [] or value == "":
+            errors.append(f"wavemaker.{key}: required for signal = {wm.signal!r}")
+    if wm.signal == "segments" and wm.t_start:
+        if not (len(wm.t_start) == len(wm.amplitude) == len(wm.omega)):
+            errors.append("wavemaker: t_start, amplitude and omega must have the same length, got "
+                          f"{len(wm.t_start)}, {len(wm.amplitude)}, {len(wm.omega)}")
+        if any(b <= a for a, b in zip(wm.t_start, wm.t_start[1:])):
+            errors.append(f"wavemaker.t_start: segments must start in increasing time order, got {wm.t_start}")
+        if wm.t_start[0] < 0:
+            errors.append(f"wavemaker.t_start: must start at t >= 0, got {wm.t_start[0]:g}")
+        negative = [a for a in wm.amplitude if a < 0]
+        if negative:
+            errors.append(f"wavemaker.amplitude: must be >= 0 m, got {negative[0]:g}")
+    if wm.signal == "series" and wm.file and not source.startswith("<"):
+        _check_series_file(wm.file, Path(source).parent, errors)
+    if wm.signal == "regular" and (wm.stroke is None) == (wm.wave_height is None):
+        errors.append("wavemaker: signal = 'regular' needs exactly one of stroke or wave_height")
+    tank = case.geometry.tank
+    if tank is not None and not tank.x0 <= wm.x0 < tank.x0 + tank.width:
+        errors.append(f"wavemaker.x0: the paddle at x = {wm.x0:g} is outside the tank")
+    for x in case.gauges.elevation_x:
+        if x <= wm.x0 and (tank is None or x >= tank.x0):  # outside the tank: reported above
+            errors.append(f"gauges.elevation_x: gauge at x = {x:g} is behind the paddle face "
+                          f"wavemaker.x0 = {wm.x0:g}")
+    for i, b in enumerate(case.geometry.blocks):
+        if b.x0 < wm.x0 - 1e-12:
+            errors.append(f"geometry.blocks[{i}]: fluid starts at x = {b.x0:g}, behind the paddle face "
+                          f"wavemaker.x0 = {wm.x0:g}")
+
+
+def _check_model(case: Case, errors: list[str]) -> None:
+    """Combinations of the model's options that do not go together."""
+    p, ph, bd = case.particles, case.physics, case.boundary
+    if ph.tensile_correction and p.kernel != "cubic":
+        errors.append("physics.tensile_correction: Monaghan's correction (its eps and W(dx) "
+                      "reference) is tuned for the cubic spline; not available with "
+                      f"particles.kernel = {p.kernel!r}, which does not pair particles")
+    if bd.model == "dynamic" and bd.slip != "no_slip":
+        errors.append(f"boundary.slip: {bd.slip!r} needs boundary.model = 'adami' (dynamic wall "
+                      "particles act on the fluid through their own velocity)")
+    if bd.model != "dynamic":
+        for key in ("r0", "D"):
+            if getattr(bd, key) is not None:
+                errors.append(f"boundary.{key}: the repulsive force of Eq. 14 belongs to "
+                              "boundary.model = 'dynamic'; adami walls hold the fluid by "
+                              "pressure alone")
+    if p.kernel == "wendland" and ph.density_diffusion > 0.0 and case.time.integrator == "verlet":
+        errors.append("time.integrator: 'verlet' with particles.kernel = 'wendland' and "
+                      "physics.density_diffusion > 0 is unstable (the leapfrog amplifies the "
+                      "diffusion's parasitic mode: still water blew up within 1.6 s); use "
+                      "'symplectic'")
+    if ph.density_diffusion_form != "molteni" and ph.density_diffusion == 0.0:
+        errors.append(f"physics.density_diffusion_form: {ph.density_diffusion_form!r} needs "
+                      "physics.density_diffusion > 0 (0.1 is usual)")
+
+
+def _check_standing_wave(case: Case, errors: list[str]) -> None:
+    """The sloshing mode needs a closed rectangle of still water: a tank with both side walls
+    and a bottom, one block filling its width from the bottom, vertical gravity, no paddle."""
+    tank, blocks, sw = case.geometry.tank, case.geometry.blocks, case.standing_wave
+    where = "standing_wave"
+    if tank is None or not {"left", "right", "bottom"} <= set(tank.walls):
+        errors.append(f"{where}: needs a [geometry.tank] with left, right and bottom walls")
+        return
+    eps = 1e-9 * tank.width
+    if len(blocks) != 1 or abs(blocks[0].x0 - tank.x0) > eps or abs(blocks[0].y0 - tank.y0) > eps \
+            or abs(blocks[0].width - tank.width) > eps or case.geometry.walls:
+        errors.append(f"{where}: needs exactly one fluid block filling the tank's width from its "
+                      "bottom, and no wall polylines")
+        return
+    if case.wavemaker is not None:
+        errors.append(f"{where}: cannot be combined with a [wavemaker]")
+    if case.fluid.gravity[0] != 0.0 or not case.fluid.gravity[1] < 0.0:
+        errors.append(f"{where}: needs gravity along -y, got {case.fluid.gravity}")
+    depth = blocks[0].height
+    if not sw.amplitude < 0.5 * depth:
+        errors.append(f"{where}.amplitude: must be < half the depth {depth:g} m for a linear "
+                      f"mode, got {sw.amplitude:g} m")
+
+
+def _check_series_file(name: str, case_dir: Path, errors: list[str]) -> None:
+    """A series signal's CSV must exist (relative to the case file) and hold a usable motion:
+    checked here so that the message names the case file like every other case error."""
+    from sphwave_cli.wavemaker import SeriesSignal
+
+    path = Path(name)
+    if not path.is_absolute():
+        path = case_dir / path
+    try:
+        SeriesSignal.from_csv(path)
+    except ValueError as exc:
+        errors.append(f"wavemaker.file: {exc}")
+
+
+# Set-up limits: beyond them a case would exhaust the memory, or take hours only to be built
+# (the wall de-duplication alone runs at about 1e5 particles/s), instead of failing cleanly.
+MAX_PARTICLES = 5_000_000
+
+
+MAX_CELLS = 20_000_000  # cells of the neighbour grid (side 2 h): one int64 each, and a scan
+
+
+MAX_COORDINATE_OVER_DX = 1e9  # float64 still resolves dx to 1e-7 at |x| = 1e9 dx
+
+
+_BAD_NAME_CHARS = re.compile(r"[/\\\x00-\x1f\x7f]")
+
+
+def _check_name(name: str, errors: list[str]) -> None:
+    """The name makes output file names (out/<name>, <name>.pvd, snapshots/<name>_*.vtu)."""
+    if not name.strip() or name.strip(".") == "" or _BAD_NAME_CHARS.search(name) \
+            or len(name.encode("utf-8")) > 200:
+        errors.append(f"name: {short_repr(name)} cannot name output files: use 1 to 200 "
+                      "bytes without / \\ or control characters, and not . or ..")
+
+
+def _check_scales(case: Case, errors: list[str], source: str = "<case>") -> None:
+    """Numbers each valid on its own that together overflow, cannot be resolved in float64, or
+    would make more particles or grid cells than a run can hold."""
+    fl, geo, dx = case.fluid, case.geometry, case.particles.dx
+    tank, wm = geo.tank, case.wavemaker
+    pressure_scale = fl.rho0 * fl.c * fl.c / fl.gamma  # the Tait B of Eq. 7
+    if not (math.isfinite(pressure_scale) and pressure_scale > 0.0):
+        errors.append(f"fluid.c: c = {fl.c:g} m/s with rho0 = {fl.rho0:g} kg/m^3 gives the "
+                      f"pressure scale rho0 c^2 / gamma = {pressure_scale:g} Pa, outside the range of "
+                      "floating point numbers")
+    amplitude = _paddle_amplitude(case, errors, source) if wm is not None else 0.0
+    if errors:
+        return
+    # extent of everything that holds particles (x_lo, x_hi, y_lo, y_hi)
+    boxes = [(b.x0, b.x0 + b.width, b.y0, max(b.y0 + b.height, b.surface or b.y0)) for b in geo.blocks]
+    wall_len = 0.0
+    if tank is not None:
+        t = tank.layers * dx
+        boxes.append((tank.x0 - t, tank.x0 + tank.width + t, tank.y0 - t, tank.y0 + tank.height + t))
+        sides = len({"left", "right"} & set(tank.walls)) * tank.height
+        caps = len({"bottom", "top"} & set(tank.walls)) * (tank.width + 2.0 * t)
+        wall_len += tank.layers * (sides + caps)
+    for w in geo.walls:
+        xs, ys = [p[0] for p in w.points], [p[1] for p in w.points]
+        t = w.layers * dx
+        boxes.append((min(xs) - t, max(xs) + t, min(ys) - t, max(ys) + t))
+        wall_len += w.layers * sum(math.dist(a, b) for a, b in zip(w.points, w.points[1:]))
+    paddle_len = 0.0
+    if wm is not None:
+        y0 = tank.y0 if tank is not None else min(b.y0 for b in geo.blocks)
+        top = y0 + (wm.height if wm.height is not None else tank.height if tank is not None
+                    else max(b.y0 + b.height for b in geo.blocks) - y0)
+        back = wm.x0 - wm.layers * dx - amplitude
+        boxes.append((back, wm.x0 + amplitude, y0, top))
+        paddle_len = wm.layers * (top - y0)
+        if tank is not None and "left" not in tank.walls and "bottom" in tank.walls:
+            wall_len += tank.layers * max(tank.x0 - back, 0.0)  # floor under the paddle's travel
+    x_lo, x_hi = min(b[0] for b in boxes), max(b[1] for b in boxes)
+    y_lo, y_hi = min(b[2] for b in boxes), max(b[3] for b in boxes)
+    far = max(abs(x_lo), abs(x_hi), abs(y_lo), abs(y_hi))
+    if not far <= MAX_COORDINATE_OVER_DX * dx:
+        errors.append(f"geometry: coordinates (block surfaces and the paddle travel included) reach "
+                      f"|x| = {far:g} m, more than {MAX_COORDINATE_OVER_DX:g} "
+                      f"x dx = {dx:g} m: floating point numbers cannot resolve the particle spacing "
+                      "there; move the scene closer to the origin")
+        return
+    fluid = sum((b.width / dx) * (b.height / dx) for b in geo.blocks)
+    wall, paddle = wall_len / dx, paddle_len / dx
+    total = fluid + wall + paddle
+    if not total <= MAX_PARTICLES:
+        errors.append(f"particles.dx: dx = {dx:g} m makes about {total:.3g} particles ({fluid:.3g} "
+                      f"fluid, {wall:.3g} wall, {paddle:.3g} paddle), more than the {MAX_PARTICLES:,} "
+                      "that sphwave sets up: raise dx or make the fluid, tank, walls or paddle smaller")
+        return
+    cell = 2.0 * Derived.from_case(case).h_max
+    height = tank.height if tank is not None else y_hi - y_lo
+    width, grid_height = x_hi - x_lo, y_hi - y_lo + height  # the grid reaches one height above
+    cells = (width / cell + 1.0) * (grid_height / cell + 1.0)
+    if not cells <= MAX_CELLS:
+        errors.append(f"geometry: the scene spans {width:.3g} m x {grid_height:.3g} m (with the room "
+                      f"above it), {cells:.3g} neighbour cells of 2 h = {cell:.3g} m, more than the "
+                      f"{MAX_CELLS:,} that sphwave sets up: keep the fluid blocks, their surfaces, the "
+                      "walls and the paddle close together")
+
+
+def _check_absorbers(case: Case, errors: list[str]) -> None:
+    """Second-order generation, active absorption and the damping zone: what they need."""
+    wm = case.wavemaker
+    if wm is not None and wm.order == 2:
+        if wm.signal != "regular":
+            errors.append(f"wavemaker.order: 2 (Madsen's second-order generation) is for "
+                          f"signal = 'regular' only, got signal = {wm.signal!r}")
+        elif wm.period is not None and (wm.stroke is None) != (wm.wave_height is None):
+            from sphwave_cli.wavemaker.theory import madsen_validity, piston_transfer, wavenumber
+
+            g = gravity_magnitude(case)
+            depth = paddle_depth(case)
+            if g > 0.0 and depth > 0.0:
+                k = wavenumber(2.0 * math.pi / wm.period, depth, g)
+                height = wm.wave_height if wm.wave_height is not None else \
+                    wm.stroke * piston_transfer(k * depth)
+                number = madsen_validity(height, 2.0 * math.pi / k, depth)
+                limit = 8.0 * math.pi ** 2 / 3.0
+                if not number < limit:
+                    errors.append(f"wavemaker.order: second-order generation (Madsen 1971) "
+                                  f"holds for H L^2 / d^3 < 8 pi^2 / 3 = {limit:.1f}, this wave "
+                                  f"has {number:.3g} (H = {height:.3g} m, L = {2 * math.pi / k:.3g}"
+                                  f" m, d = {depth:g} m): lower the wave height or the period")
+    if case.absorption is not None:
+        ab = case.absorption
+        if wm is None:
+            errors.append("absorption: active absorption corrects the motion of a wavemaker's "
+                          "paddle, and the case has no [wavemaker]")
+        elif ab.drift_time is None and design_period(case) is None:
+            errors.append(f"absorption.drift_time: required with signal = {wm.signal!r} (it "
+                          "states no period to default it from)")
+        elif ab.probe_x is not None:
+            end = flume_extent(case)[1]
+            if wm.x0 + ab.probe_x >= end:
+                errors.append(f"absorption.probe_x: the probe at {ab.probe_x:g} m ahead of the "
+                              f"paddle is beyond the far end of the flume x = {end:g} m")
+    if case.damping is not None:
+        zone = case.damping
+        if zone.length is None and design_wavelength(case) is None:
+            why = ("the case has no [wavemaker]" if wm is None else
+                   f"signal = {wm.signal!r} states no period")
+            errors.append(f"damping.length: required here ({why} to default it to one "
+                          "wavelength from)")
+            return
+        start, end = flume_extent(case)
+        x0, length = damping_extent(case)
+        if length > end - start:
+            errors.append(f"damping.length: the zone ({length:.4g} m) is longer than the flume "
+                          f"({end - start:.4g} m from x = {start:g} m to the far end x = "
+                          f"{end:g} m): give a shorter damping.length")
+        elif not (start <= x0 and x0 + length <= end + 1e-9 * max(abs(end), 1.0)):
+            errors.append(f"damping.x0: the zone [{x0:.4g}, {x0 + length:.4g}] m must lie "
+                          f"inside the flume [{start:g}, {end:g}] m")
+
+
+def _paddle_amplitude(case: Case, errors: list[str], source: str) -> float:
+    """The largest paddle displacement (m) the signal asks for, from the case alone (the ramp
+    ignored; for a spectrum 4 standard deviations of the un-ramped motion), checked against the
+    room in front of the paddle. Signal values that linear wave theory cannot use (overflow) are
+    reported here too, since the set-up would fail on them. 0 when the signal data are missing
+    or bad (reported)."""
+    import numpy as np
+
+    wm = case.wavemaker
+    g = gravity_magnitude(case)
+    depth = paddle_depth(case)
+    uses_depth = wm.signal == "spectrum" or (wm.signal == "regular" and wm.wave_height is not None)
+    if uses_depth and g == 0.0:
+        errors.append(f"fluid.gravity: signal = {wm.signal!r}"
+                      + (" with wave_height" if wm.signal == "regular" else "")
+                      + " needs gravity (linear wave theory), got (0, 0)")
+        return 0.0
+    if uses_depth and not depth > 0.0:
+        errors.append("wavemaker.depth: the still-water depth at the paddle is 0 m (the block "
+                      "surface lies on the bed): give wavemaker.depth")
+        return 0.0
+    try:
+        with np.errstate(all="ignore"):
+            amplitude = _signal_amplitude(case, depth, g, errors, source)
+    except (ValueError, OverflowError, ZeroDivisionError) as exc:
+        if wm.signal != "series":  # a bad series file is reported by _check_series_file
+            keys = {"regular": "period, wave_height and depth", "spectrum": "hs, tp, gamma and depth",
+                    "segments": "t_start, amplitude and omega"}[wm.signal]
+            reason = "a number overflows" if isinstance(exc, OverflowError) else exc
+            errors.append(f"wavemaker: the {wm.signal!r} signal cannot be made from these values "
+                          f"({reason}): check {keys}")
+        return 0.0
+    if amplitude is None:
+        return 0.0
+    tank = case.geometry.tank
+    if tank is not None:
+        room = tank.x0 + tank.width - wm.x0
+    else:
+        room = max(b.x0 + b.width for b in case.geometry.blocks) - wm.x0
+    if not amplitude < room:
+        errors.append(f"wavemaker: the paddle would move {amplitude:.3g} m from its rest position "
+                      f"x0 = {wm.x0:g} m, beyond the {room:.3g} m of "
+                      + ("tank" if tank is not None else "fluid") + " in front of it: lower the "
+                      + {"segments": "amplitude", "regular": "stroke or wave_height, or check the "
+                         "period and depth", "spectrum": "hs, or check tp and the depth",
+                         "series": "displacements of the file"}[wm.signal])
+    return amplitude
+
+
+def _signal_amplitude(case: Case, depth: float, g: float, errors: list[str], source: str):
+    """``_paddle_amplitude``'s estimate; None when it cannot be told (data missing: reported)."""
+    from sphwave_cli import wavemaker as wmod
+
+    wm = case.wavemaker
+    if wm.signal == "segments":
+        return max((abs(a) for a in wm.amplitude), default=None)
+    if wm.signal == "regular" and wm.stroke is not None:
+        return 0.5 * wm.stroke
+    if wm.signal == "regular" and wm.wave_height is not None and wm.period is not None:
+        kh = wmod.wavenumber(2.0 * math.pi / wm.period, depth, g) * depth
+        ratio = wmod.piston_transfer(kh)
+        return 0.5 * wm.wave_height / ratio if ratio > 0.0 else math.inf
+    if wm.signal == "spectrum" and wm.hs is not None and wm.tp is not None:
+        limit = dict(field_meta(schema.Wavemaker))["components"]["le"]
+        band = 3.0 - 0.5  # SpectrumSignal's default band: f_min_factor to f_max_factor of 1/tp
+        span = band / wm.tp * case.end_time
+        needed = max(wm.components, math.ceil(span)) if math.isfinite(span) else math.inf
+        if needed > limit:
+            errors.append(f"wavemaker.tp: a spectrum with tp = {wm.tp:g} s over end_time = "
+                          f"{case.end_time:g} s needs {needed:.3g} wave components (one per "
+                          f"1/end_time in {band:g}/tp, so the record does not repeat), more than "
+                          f"{limit}: raise tp or shorten end_time")
+            return None
+        probe = wmod.SpectrumSignal(wm.hs, wm.tp, depth, gamma=wm.gamma, seed=wm.seed,
+                                    n_components=min(wm.components, 256), g=g)
+        return 4.0 * math.sqrt(probe.paddle_m0)
+    if wm.signal == "series" and wm.file and not source.startswith("<"):
+        path = Path(wm.file)
+        path = path if path.is_absolute() else Path(source).parent / path
+        return float(max(abs(wmod.SeriesSignal.from_csv(path).positions)))
+    return None
