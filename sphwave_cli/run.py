@@ -27,11 +27,11 @@ from sphwave_cli.particles import Kind
 from sphwave_cli.setup.geometry import Scene, build_scene
 from sphwave_cli.solver.simulation import Simulation
 from sphwave_cli.solver.timestep import time_step
-from sphwave_cli.setup.wavemaker import paddle_signal  # noqa: F401  (re-exported: run.paddle_signal)
+from sphwave_cli.setup.wavemaker import paddle_signal
 
 # Rough throughput of this code on one core of a 2-core machine, for `sphwave check`'s
 # run-time estimate only (measured by scripts/bench_speed.py; see bench/).
-NOMINAL_PARTICLE_STEPS_PER_S = 2.2e6  # 2.0-2.8 M measured from 500k to 8k particles
+NOMINAL_PARTICLE_STEPS_PER_S = 2.2e6  # a round figure of bench/speed.md's throughputs
 NOMINAL_H_FACTOR = 1.3  # ... with the cubic at h = 1.3 dx; the pair count grows as h^2
 
 

@@ -81,15 +81,11 @@ class SensorProbe:
     reach, and the average is NaN while any node is (the face not wetted all over). Where to
     sample matters for SPH: the repulsive walls (Eq. 14) keep the fluid about dx off the wall
     particles, which sit dx/2 behind the face, so at the face itself the fluid fraction is
-    small (measured in the impact above: median 0.03 at the sensor 3 mm above the bed, in the
-    corner, and 0.15 at 15 and 30 mm) and the normalised sum is the pressure of the nearest
-    particles, between about dx/2 and 2h from the wall, carried to it. Sampling further in
-    weighs particles further from the wall. Measured at dx = 10 mm, the four sensors of the
-    case at offsets 0, dx/2, dx and 2 dx in one run (bench/impact_sensor_offset.md): the
-    first-impact peaks of the 1 ms average change by -11 to -1 % at dx/2, -25 to -3 % at dx
-    and -37 to +9 % at 2 dx, against a factor 3 to 9 between the model and the experiment;
-    the mean over the first 20 ms after the arrival rises with the offset at the three lowest
-    sensors (21 -> 36 mbar at the lowest). The default is 0, on the face, where a flush
+    small and the normalised sum is the pressure of the nearest particles, between about dx/2
+    and 2h from the wall, carried to it. Sampling further in weighs particles further from the
+    wall. How much the offset moves the peaks and means, against the model's distance from
+    the experiment, is measured in bench/impact_sensor_offset.md
+    (``scripts/check_impact_pressure.py --offsets``). The default is 0, on the face, where a flush
     transducer reads; the choice does not decide the comparison with the experiment.
     """
 
