@@ -1,5 +1,7 @@
 """Impact pressure on a wall: the first-impact peak of a sensor's signal, its moving average and
-resampling, and the experiment it is compared with (Lobovsky et al. 2014).
+resampling, the impact metrics of Lobovsky et al. (2014) (``impact_metrics``: onset, rise and
+decay times, raw and averaged peaks, pressure impulse) and the experiment they are compared
+with.
 
 Used by ``scripts/check_impact_pressure.py``; each function is checked on synthetic signals
 with known answers (``tests/unit/test_impact.py``).
@@ -46,13 +48,30 @@ def lobovsky_h300() -> list[SensorStatistics]:
                              float(r["p97_5_mbar"]) * MBAR) for r in rows]
 
 
+def sampling_step(t) -> float:
+    """The signal's sampling step: the median spacing of its times (s)."""
+    t = np.asarray(t, float)
+    return float(np.median(np.diff(t))) if len(t) > 1 else math.nan
+
+
 def moving_average(t, p, window):
     """Centred moving average of the samples ``p`` at times ``t`` (increasing): at each t_i, the
     mean of the samples with |t_j - t_i| <= window / 2, NaN where any of them is NaN (a face
     not wetted all through the window has no average over it). For evenly spaced samples this
     is the box filter of that width; sphwave's gauge rows come at the first step at or after
-    each multiple of the gauge interval, close enough to even."""
+    each multiple of the gauge interval, close enough to even.
+
+    Raises
+    ------
+    ValueError
+        ``window`` is shorter than the sampling step (``sampling_step``): such an "average"
+        is the raw signal, and a report would call it filtered.
+    """
     t, p = np.asarray(t, float), np.asarray(p, float)
+    step = sampling_step(t)
+    if not window >= step:
+        raise ValueError(f"moving-average window {window:g} s is shorter than the signal's "
+                         f"sampling step {step:g} s: give a window of at least one step")
     finite = np.isfinite(p)
     sums = np.concatenate([[0.0], np.cumsum(np.where(finite, p, 0.0))])
     gaps = np.concatenate([[0], np.cumsum(~finite)])
@@ -93,3 +112,104 @@ def first_impact_peak(t, p, threshold, window) -> Peak:
     stop = np.searchsorted(t, t[start] + window, side="right")
     k = start + int(np.nanargmax(p[start:stop]))
     return Peak(float(t[start]), float(t[k]), float(p[k]))
+
+
+# ------------------------------------------------------------------------ impact metrics
+#
+# Lobovsky, Botia-Vera, Castellana, Mas-Soler & Souto-Iglesias (2014), "Experimental
+# investigation of dynamic pressure loads during dam break", J. Fluids Struct. 48, section 5.1:
+# the rise time of a pressure peak runs from where the signal first climbs through half the
+# peak to the peak, the decay time from the peak to where it falls back through half of it,
+# and the pressure impulse is the integral of the pressure over rise plus decay. Between
+# samples the signal is taken as linear (crossings interpolated, integrals exact for it); a
+# NaN sample (the face not wetted) counts as zero pressure, no load.
+
+ONSET_WINDOW_SQRT_H_OVER_G = 0.5  # the fixed impulse window: [onset, onset + 0.5 sqrt(H / g)]
+
+
+def fixed_impulse_window(height: float, g: float) -> float:
+    """Length of the fixed impulse window, ``0.5 sqrt(H / g)`` (s): H the water column's height
+    (m), g gravity (m/s^2)."""
+    return ONSET_WINDOW_SQRT_H_OVER_G * math.sqrt(height / g)
+
+
+@dataclass(frozen=True)
+class ImpactMetrics:
+    """The first impact of a sensor's signal (times in s, pressures in Pa, impulses in Pa s);
+    NaN throughout when the signal never reaches the onset threshold."""
+
+    onset: float  # the first sample at or above the threshold
+    peak_time: float  # of the raw peak
+    peak: float  # the raw peak: the largest sample within the peak window after the onset
+    rise_start: float  # the signal climbs through peak / 2 (the last time before the peak)
+    decay_end: float  # the signal falls through peak / 2 (the first time after the peak)
+    rise_time: float  # peak_time - rise_start (Lobovsky et al. 2014, section 5.1)
+    decay_time: float  # decay_end - peak_time
+    impulse: float  # integral of p over [rise_start, decay_end]: Lobovsky's impulse
+    window_impulse: float  # integral of p over [onset, onset + fixed window]; NaN without one
+    averaged_peaks: dict  # {window (s): first-impact peak of the moving average over it}
+
+
+def _crossing(t, p, i, j, level):
+    """Time where the line through samples i and j takes the value ``level``."""
+    return float(t[i] + (level - p[i]) / (p[j] - p[i]) * (t[j] - t[i]))
+
+
+def integrate(t, p, a, b):
+    """Integral over [a, b] of the piecewise-linear signal through the samples (NaN as 0)."""
+    t = np.asarray(t, float)
+    p = np.nan_to_num(np.asarray(p, float), nan=0.0)
+    a, b = max(a, t[0]), min(b, t[-1])
+    if not b > a:
+        return 0.0
+    inside = (t > a) & (t < b)
+    times = np.concatenate([[a], t[inside], [b]])
+    values = np.concatenate([[np.interp(a, t, p)], p[inside], [np.interp(b, t, p)]])
+    return float(np.sum(0.5 * (values[1:] + values[:-1]) * np.diff(times)))
+
+
+def impact_metrics(t, p, threshold, window=0.1, average_windows=(1e-3, 5e-3),
+                   impulse_window=None) -> ImpactMetrics:
+    """The impact metrics of the first impact of the signal ``p`` at times ``t``.
+
+    Parameters
+    ----------
+    t, p : array
+        Times (s, increasing) and gauge pressure (Pa; NaN where the face is dry).
+    threshold : float
+        The onset: the first sample at or above it (Pa).
+    window : float
+        The raw peak is the largest sample within this long after the onset (s): long against
+        the impact, short against the later fall-back of the run-up.
+    average_windows : sequence of float
+        Moving-average windows (s) whose first-impact peaks are reported (``moving_average``;
+        each at least the sampling step, else ValueError).
+    impulse_window : float, optional
+        Length of the fixed impulse window after the onset (s), e.g.
+        ``fixed_impulse_window(H, g)``; None leaves ``window_impulse`` NaN.
+    """
+    t, p = np.asarray(t, float), np.asarray(p, float)
+    averaged = {w: first_impact_peak(t, moving_average(t, p, w), threshold, window).value
+                for w in average_windows}
+    raw = first_impact_peak(t, p, threshold, window)
+    nan = math.nan
+    if not math.isfinite(raw.value):
+        return ImpactMetrics(nan, nan, nan, nan, nan, nan, nan, nan, nan, averaged)
+    q = np.nan_to_num(p, nan=0.0)
+    k = int(np.searchsorted(t, raw.time))
+    half = 0.5 * raw.value
+    below = np.flatnonzero(q[:k] < half)
+    rise_start = _crossing(t, q, below[-1], below[-1] + 1, half) if len(below) else float(t[0])
+    after = np.flatnonzero(q[k + 1:] < half)
+    if len(after):
+        j = k + 1 + after[0]
+        decay_end = _crossing(t, q, j - 1, j, half)
+    else:
+        decay_end = float(t[-1])
+    window_impulse = (integrate(t, p, raw.arrival, raw.arrival + impulse_window)
+                      if impulse_window is not None else nan)
+    return ImpactMetrics(onset=raw.arrival, peak_time=raw.time, peak=raw.value,
+                         rise_start=rise_start, decay_end=decay_end,
+                         rise_time=raw.time - rise_start, decay_time=decay_end - raw.time,
+                         impulse=integrate(t, p, rise_start, decay_end),
+                         window_impulse=window_impulse, averaged_peaks=averaged)

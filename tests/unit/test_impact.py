@@ -1,11 +1,12 @@
-"""The impact-pressure measures (sphwave_cli/impact.py) on synthetic signals with known answers,
+"""The impact-pressure measures (sphwave_cli/analysis/impact.py) on synthetic signals with known answers,
 and the shipped experiment's numbers in the units the comparison uses."""
 import math
 
 import numpy as np
 import pytest
 
-from sphwave_cli.analysis.impact import first_impact_peak, lobovsky_h300, moving_average, resample
+from sphwave_cli.analysis.impact import (first_impact_peak, fixed_impulse_window, impact_metrics,
+                                         integrate, lobovsky_h300, moving_average, resample)
 
 DT = 1e-5
 
@@ -119,3 +120,94 @@ def test_lobovsky_table_in_pascal():
     # the medians in units of rho g H (H = 0.3 m, rho = 1000): 3.1 at the bed to 1.0 at 80 mm
     assert rows[0].median / (1000 * 9.81 * 0.3) == pytest.approx(3.107, abs=1e-3)
     assert math.isclose(rows[3].median / (1000 * 9.81 * 0.3), 1.0245, abs_tol=1e-3)
+
+
+# ------------------------------------------------- impact metrics (Lobovsky et al. 2014, 5.1)
+# Synthetic pulses whose answers are worked out by hand below; sampled at 10 us, so an onset
+# found at a sample is within one step of the exact crossing.
+
+STEP = 1e-5
+
+
+def triangle(peak, width, centre, n=30_000):
+    """P (1 - |t - tc| / w) for |t - tc| < w, else 0; the apex on a sample."""
+    t = np.arange(n) * STEP
+    return t, peak * np.maximum(1.0 - np.abs(t - centre) / width, 0.0)
+
+
+def test_impact_metrics_of_a_triangle():
+    """Triangle of peak P, half-width w: the half-maximum crossings at tc -+ w/2, so rise =
+    decay = w/2; the impulse over them 2 int_0^{w/2} P (1 - s/w) ds = 3 P w / 4; the onset
+    (threshold q) at tc - w + w q / P; over a long fixed window the whole area less the part
+    before the onset, P w - w q^2 / (2 P); over a short window D from the onset,
+    q D + (P / w) D^2 / 2; a centred box of width W < w at the apex, P (1 - W / (4 w))."""
+    peak, w, tc, q = 2.0e4, 0.01, 0.1, 2.0e3
+    t, p = triangle(peak, w, tc)
+    m = impact_metrics(t, p, q, average_windows=(1e-3, 5e-3),
+                       impulse_window=fixed_impulse_window(0.3, 9.81))
+    assert m.peak == pytest.approx(peak, rel=1e-9)
+    assert m.peak_time == pytest.approx(tc, abs=1e-12)
+    assert m.onset == pytest.approx(tc - w + w * q / peak, abs=STEP)
+    assert m.rise_time == pytest.approx(w / 2, abs=1e-9)
+    assert m.decay_time == pytest.approx(w / 2, abs=1e-9)
+    assert m.impulse == pytest.approx(3 * peak * w / 4, rel=1e-9)
+    assert m.window_impulse == pytest.approx(peak * w - w * q ** 2 / (2 * peak), abs=q * STEP)
+    # sampled, the box's mean |t - tc| is (W / 4)(1 + STEP / W): P STEP / (4 w) = 5 Pa lower
+    box = peak * STEP / (2 * w)
+    assert m.averaged_peaks[1e-3] == pytest.approx(peak * (1 - 1e-3 / (4 * w)), abs=box)
+    assert m.averaged_peaks[5e-3] == pytest.approx(peak * (1 - 5e-3 / (4 * w)), abs=box)
+    short = impact_metrics(t, p, q, average_windows=(), impulse_window=0.005)
+    # moving the onset by one step moves this integral by at most (P / w) D STEP = 0.1 Pa s
+    assert short.window_impulse == pytest.approx(q * 0.005 + 0.5 * (peak / w) * 0.005 ** 2, abs=0.1)
+
+
+def test_impact_metrics_of_a_half_sine():
+    """P sin(pi (t - t0) / T) on (t0, t0 + T): sin = 1/2 at pi/6 and 5 pi/6, so rise = decay =
+    T/3; impulse (P T / pi)(cos(pi/6) - cos(5 pi/6)) = sqrt(3) P T / pi; onset at
+    t0 + (T / pi) asin(q / P); over a window longer than the pulse (P T / pi)(cos(asin(q/P)) + 1);
+    a centred box of width W at the crest, P sin(a) / a with a = pi W / (2 T)."""
+    peak, period, t0, q = 1.0e4, 0.02, 0.05, 500.0
+    t = np.arange(20_000) * STEP
+    inside = (t > t0) & (t < t0 + period)
+    p = np.where(inside, peak * np.sin(np.pi * (t - t0) / period), 0.0)
+    p[t < 0.01] = np.nan  # the face dry at first: counts as no load
+    m = impact_metrics(t, p, q, average_windows=(1e-3,), impulse_window=0.0874)
+    assert m.peak == pytest.approx(peak, rel=1e-9)
+    assert m.rise_time == pytest.approx(period / 3, abs=1e-7)
+    assert m.decay_time == pytest.approx(period / 3, abs=1e-7)
+    assert m.impulse == pytest.approx(math.sqrt(3) * peak * period / math.pi, rel=1e-6)
+    assert m.onset == pytest.approx(t0 + period / math.pi * math.asin(q / peak), abs=STEP)
+    x_on = math.asin(q / peak)
+    assert m.window_impulse == pytest.approx(peak * period / math.pi * (math.cos(x_on) + 1),
+                                             abs=q * STEP + 1e-3)
+    a = math.pi * 1e-3 / (2 * period)
+    assert m.averaged_peaks[1e-3] == pytest.approx(peak * math.sin(a) / a, rel=1e-4)
+
+
+def test_fixed_impulse_window_is_half_sqrt_h_over_g():
+    """Issue 20: for H = 300 mm the window is 87 ms."""
+    assert fixed_impulse_window(0.3, 9.81) == pytest.approx(0.0874, abs=1e-4)
+    assert fixed_impulse_window(0.6, 9.81) == pytest.approx(0.5 * math.sqrt(0.6 / 9.81), rel=1e-12)
+
+
+def test_impact_metrics_never_reached_and_a_window_below_the_step():
+    t, p = triangle(1.0e4, 0.01, 0.1)
+    never = impact_metrics(t, p, 2.0e4, average_windows=())
+    assert all(math.isnan(v) for v in (never.onset, never.peak, never.impulse, never.rise_time))
+    with pytest.raises(ValueError, match="shorter than the signal's sampling step"):
+        moving_average(t, p, 0.5 * STEP)
+    with pytest.raises(ValueError, match="shorter than"):
+        impact_metrics(t, p, 1e3, average_windows=(1e-3, 0.2 * STEP))
+
+
+def test_integrate_is_exact_for_a_line_and_counts_a_dry_face_as_no_load():
+    """p = c t between two times off the samples: c (b^2 - a^2) / 2 exactly (a left- or
+    right-point sum is c STEP (b - a) / 2 off). A face dry (NaN) before 0.05 s then at 100 Pa:
+    100 Pa over the wet part, plus the ramp of one step from the last dry sample (0 Pa)."""
+    t = np.arange(20_000) * STEP
+    c, a, b = 3.0e5, 0.012345, 0.0987654
+    assert integrate(t, c * t, a, b) == pytest.approx(c * (b * b - a * a) / 2, rel=1e-12)
+    first_wet = 5000  # t = 0.05 s
+    p = np.where(np.arange(len(t)) >= first_wet, 100.0, np.nan)
+    expected = 100.0 * (0.1 - t[first_wet]) + 0.5 * 100.0 * STEP
+    assert integrate(t, p, 0.0, 0.1) == pytest.approx(expected, rel=1e-9)
