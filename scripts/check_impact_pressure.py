@@ -3,8 +3,9 @@
 
 Runs ``cases/lobovsky_h300.toml`` (or reads the folders of earlier runs with ``--from``) and for
 each pressure sensor at the heights of the experiment's sensors 1-4 takes the first-impact peak
-(``sphwave_cli.analysis.impact.first_impact_peak``: the largest value within WINDOW = 0.1 s from the
-first sample at or above THRESHOLD = 0.1 rho0 g H, H the water depth) of
+(``sphwave_cli.analysis.impact.impact_metrics``, where every measure is computed and tested:
+the largest value within WINDOW = 0.1 s from the onset, the first sample at or above
+THRESHOLD = 0.1 rho0 g H, H the water depth) of
 
 * the raw signal, as the gauge wrote it (case's output.gauge_interval, 5e-5 s);
 * its 1 ms centred moving average;
@@ -15,6 +16,11 @@ and compares each with the experiment's median over its 100 runs (ratio) and its
 band (inside or not): Table 2 of the paper, ``sphwave_cli/data/lobovsky_2014_h300_peaks.csv``.
 The goal (issue #12): within 30 % of the median at the three lowest sensors, for the 1 ms
 average.
+
+The CSV also carries, per sensor, the 5 ms average's peak, the rise and decay times and the
+pressure impulse by Lobovsky et al.'s half-maximum definition (their section 5.1), and the
+impulse over [onset, onset + 0.5 sqrt(H/g)] (issue 20). ``--average`` sets the goal's window;
+one shorter than the gauges' sampling step is refused (exit 2).
 
 Writes ``bench/impact_pressure.md`` (the table, the command, the machine and its load, the
 runs' cost), ``.csv`` (the numbers) and ``.png`` (pressure against time at each sensor, raw
@@ -55,14 +61,15 @@ from sphwave_cli.case import load_case
 from sphwave_cli.case.derived import Derived
 from sphwave_cli.case.parse import apply_override, read_case_file
 from sphwave_cli.errors import SphwaveError
-from sphwave_cli.analysis.impact import (first_impact_peak, lobovsky_h300, moving_average,
-                                resample)
+from sphwave_cli.analysis.impact import (first_impact_peak, fixed_impulse_window, impact_metrics,
+                                         lobovsky_h300, moving_average, resample)
 from sphwave_cli.machine import describe_machine
 from sphwave_cli.output.run_folder import read_gauge_csv, read_run_folder
 
 THRESHOLD = 0.1  # of rho0 g H: the arrival
 WINDOW = 0.1  # s after the arrival
-AVERAGE = 1e-3  # s, the moving average
+AVERAGE = 1e-3  # s, the moving average of the goal (--average)
+AVERAGE_LONG = 5e-3  # s, the second moving average reported (issue 20)
 RATE = 20_000.0  # samples/s, the experiment's (issue #12)
 GOAL = 0.30  # |peak / median - 1| at the three lowest sensors
 HEIGHT_MATCH = 0.5e-3  # m: a sensor is the experiment's sensor k within this of its height
@@ -94,6 +101,11 @@ class Row:
     avg_time: float
     sampled: float
     mean: float  # mean over MEAN_WINDOW from the arrival
+    avg5: float  # first-impact peak of the 5 ms average
+    rise_time: float  # Lobovsky et al. (2014) 5.1: half-maximum crossing to the peak
+    decay_time: float
+    impulse: float  # over rise + decay, Pa s
+    window_impulse: float  # over [arrival, arrival + 0.5 sqrt(H / g)], Pa s
 
     def ratio(self, value):
         return value / self.median
@@ -123,9 +135,10 @@ def sensor_columns(case):
     return out
 
 
-def analyse(out_dir, case):
+def analyse(out_dir, case, average=None):
     """{offset: rows of the comparison, one per experimental sensor}, and (t, {(offset,
-    sensor): signal})."""
+    sensor): signal}). The metrics are ``analysis.impact.impact_metrics``'s."""
+    average = AVERAGE if average is None else average
     path = Path(out_dir) / "gauges_sensors.csv"
     if not path.exists():
         fail(f"{path}: no sensor gauge file (does the case have [[gauges.pressure_sensors]]?)")
@@ -135,18 +148,25 @@ def analyse(out_dir, case):
         fail(f"{out_dir}: no pressure sensor at the experiment's heights (3, 15, 30, 80 mm)")
     t = data[:, 0]
     threshold = arrival_threshold(case)
+    derived = Derived.from_case(case)
+    height = max(b.height for b in case.geometry.blocks)
     by_offset, signals = {}, {}
     for (offset, k), (stats, col) in sorted(columns.items()):
         p = data[:, header.index(col)]
-        raw = first_impact_peak(t, p, threshold, WINDOW)
-        avg = first_impact_peak(t, moving_average(t, p, AVERAGE), threshold, WINDOW)
+        try:
+            m = impact_metrics(t, p, threshold, WINDOW, average_windows=(average, AVERAGE_LONG),
+                               impulse_window=fixed_impulse_window(height, derived.g))
+        except ValueError as exc:
+            fail(f"{path}: --average {average:g}: {exc}")
+        avg = first_impact_peak(t, moving_average(t, p, average), threshold, WINDOW)
         ts, ps = resample(t, p, RATE)
         sampled = first_impact_peak(ts, ps, threshold, WINDOW)
-        after = (t >= raw.arrival) & (t <= raw.arrival + MEAN_WINDOW)
+        after = (t >= m.onset) & (t <= m.onset + MEAN_WINDOW)
         mean = float(np.nanmean(p[after])) if after.any() else math.nan
         by_offset.setdefault(offset, []).append(
-            Row(k, stats.y, col, stats.median, stats.p2_5, stats.p97_5, raw.arrival, raw.value,
-                raw.time, avg.value, avg.time, sampled.value, mean))
+            Row(k, stats.y, col, stats.median, stats.p2_5, stats.p97_5, m.onset, m.peak,
+                m.peak_time, avg.value, avg.time, sampled.value, mean, m.averaged_peaks[AVERAGE_LONG],
+                m.rise_time, m.decay_time, m.impulse, m.window_impulse))
         signals[(offset, k)] = p
     return by_offset, t, signals
 
@@ -276,7 +296,9 @@ def write_csv(path, runs):
         w = csv.writer(f)
         w.writerow(["run", "offset_m", "sensor", "y_m", "median_Pa", "p2_5_Pa", "p97_5_Pa",
                     "arrival_s", "raw_peak_Pa", "raw_peak_time_s", "avg1ms_peak_Pa",
-                    "avg1ms_peak_time_s", "peak_20kHz_Pa", "mean_after_arrival_Pa"])
+                    "avg1ms_peak_time_s", "peak_20kHz_Pa", "mean_after_arrival_Pa",
+                    "avg5ms_peak_Pa", "rise_time_s", "decay_time_s", "impulse_Pa_s",
+                    "window_impulse_Pa_s"])
         for run in runs:
             for offset, rows in sorted(run["by_offset"].items()):
                 for r in rows:
@@ -284,7 +306,9 @@ def write_csv(path, runs):
                                 f"{r.median:g}", f"{r.p2_5:g}", f"{r.p97_5:g}",
                                 f"{r.arrival:.6f}", f"{r.raw:.6g}", f"{r.raw_time:.6f}",
                                 f"{r.avg:.6g}", f"{r.avg_time:.6f}", f"{r.sampled:.6g}",
-                                f"{r.mean:.6g}"])
+                                f"{r.mean:.6g}", f"{r.avg5:.6g}", f"{r.rise_time:.6g}",
+                                f"{r.decay_time:.6g}", f"{r.impulse:.6g}",
+                                f"{r.window_impulse:.6g}"])
 
 
 def plot(path, runs):
@@ -364,6 +388,9 @@ def main(argv=None):
     ap.add_argument("--bench", type=Path, default=ROOT / "bench" / "impact_pressure",
                     help="write BENCH.md, .csv and .png (default: bench/impact_pressure)")
     ap.add_argument("--note", default="", help="free text for the report's Notes section")
+    ap.add_argument("--average", type=float, default=AVERAGE,
+                    help="moving-average window of the goal, s (default 1e-3; at least the "
+                         "gauges' sampling step)")
     args = ap.parse_args(argv)
 
     shown = list(argv if argv is not None else sys.argv[1:])
@@ -414,7 +441,7 @@ def main(argv=None):
         folder = run_folder(out_dir)
         case = folder.case
         info_path = Path(out_dir) / RUN_INFO
-        by_offset, t, signals = analyse(out_dir, case)
+        by_offset, t, signals = analyse(out_dir, case, args.average)
         offset = min(by_offset)
         runs.append({"label": label, "out_dir": out_dir, "case": case,
                      "summary": folder.summary(),

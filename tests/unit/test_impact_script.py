@@ -78,3 +78,40 @@ def test_a_sensor_off_by_more_than_30_percent_misses_the_goal(tmp_path):
     peaks[3] = 1.31 * stats[3].median
     run = fake_run(tmp_path / "run", peaks)
     assert check.main(["--from", str(run), "--bench", str(tmp_path / "b")]) == 1
+
+
+def test_impulse_rise_and_decay_of_the_plateau(tmp_path):
+    """Each sensor: 0 (dry) until t = 0.4 s, a plateau P for 60 samples, then 0.3 P. By hand
+    (linear between samples): the half-maximum crossings at 0.4 - DT/2 and DT 5/7 after the
+    plateau's last sample, so rise DT/2, decay 59 DT + 5/7 DT; the impulse over them
+    P DT (3/8 + 59 + (3/4)(5/7)); over [0.4, 0.4 + D], D = 0.5 sqrt(H/g) with H = 0.3 m:
+    P (59 DT + 0.65 DT + 0.3 (D - 60 DT)); the 5 ms average's peak, 60 of 101 samples at P
+    and 41 at 0.3 P."""
+    stats = {s.sensor: s for s in lobovsky_h300()}
+    peaks = {k: s.median for k, s in stats.items()}
+    run = fake_run(tmp_path / "run", peaks)
+    bench = tmp_path / "bench" / "impact"
+    check.main(["--from", str(run), "--bench", str(bench)])
+    with open(bench.with_suffix(".csv")) as f:
+        rows = {int(r["sensor"]): r for r in csv.DictReader(f)}
+    window = 0.5 * (0.3 / 9.81) ** 0.5
+    for k, p in peaks.items():
+        r = rows[k]
+        assert float(r["rise_time_s"]) == pytest.approx(DT / 2, rel=1e-4)
+        assert float(r["decay_time_s"]) == pytest.approx((59 + 5 / 7) * DT, rel=1e-4)
+        assert float(r["impulse_Pa_s"]) == pytest.approx(p * DT * (3 / 8 + 59 + 0.75 * 5 / 7),
+                                                         rel=1e-4)
+        assert float(r["window_impulse_Pa_s"]) == pytest.approx(
+            p * (59.65 * DT + 0.3 * (window - 60 * DT)), rel=1e-4)
+        assert float(r["avg5ms_peak_Pa"]) == pytest.approx(p * (60 + 0.3 * 41) / 101, rel=1e-4)
+
+
+def test_an_average_shorter_than_the_sampling_step_is_refused(tmp_path, capsys):
+    stats = {s.sensor: s for s in lobovsky_h300()}
+    run = fake_run(tmp_path / "run", {k: s.median for k, s in stats.items()})
+    with pytest.raises(SystemExit) as exc:
+        check.main(["--from", str(run), "--bench", str(tmp_path / "b"), "--average", "1e-5"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert "gauges_sensors.csv" in err and "--average 1e-05" in err and "sampling step" in err
