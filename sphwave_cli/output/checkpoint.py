@@ -11,15 +11,14 @@ from pathlib import Path
 import numpy as np
 
 from sphwave_cli.output.files import TimeInterval, write_atomic
-
-FILENAME = "checkpoint.npz"
+from sphwave_cli.output.run_folder import CHECKPOINT
 
 
 class CheckpointWriter:
     """Writes a checkpoint every ``interval`` of simulated time and when the run ends."""
 
     def __init__(self, out_dir, interval, snapshots=None, gauges=None, case_dir="."):
-        self.path = Path(out_dir) / FILENAME
+        self.path = Path(out_dir) / CHECKPOINT
         self.schedule = TimeInterval(interval)
         self.snapshots, self.gauges = snapshots, gauges
         self.case_dir = str(case_dir)
