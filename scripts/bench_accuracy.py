@@ -21,7 +21,7 @@ sweep (a few steps of each physics combination) before anything is timed; each t
 loads them from numba's cache, inside its wall time. Writes
 ``bench/accuracy.csv``, ``bench/accuracy.md`` (the table, the orders, the command and the
 machine), ``bench/accuracy_error_vs_time.png`` and ``bench/accuracy_front.png`` (X*(t*) against
-the experiment, as the paper's Fig. 3). Errors (``sphwave_cli.analysis``):
+the experiment, as the paper's Fig. 3). Errors (``sphwave_cli.analysis.flow``):
 
 * front: RMS and max of X*_sim - X*_exp over the Koshizuka & Oka points (digitisations dsph and
   spj) with t* <= 3.2, raw and with the one time shift that fits best (the experiment's gate
@@ -46,13 +46,14 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 
-from sphwave_cli.analysis import (FRONT_T_STAR_MAX, convergence_order, curve_error,  # noqa: E402
+from sphwave_cli.analysis.flow import (FRONT_T_STAR_MAX, convergence_order, curve_error,
                                   experiment_front,
                                   dam_break_dimensionless, mechanical_energy)
-from sphwave_cli.machine import machine  # noqa: E402
-from sphwave_cli.output.gauges import read_gauge_csv  # noqa: E402
-from sphwave_cli.sweep import SweepCase, batch  # noqa: E402
-from sphwave_cli.sweep.results import final_state, front_errors  # noqa: E402
+from sphwave_cli.machine import machine
+from sphwave_cli.particles import Kind
+from sphwave_cli.output.run_folder import read_gauge_csv, read_summary
+from sphwave_cli.sweep import SweepCase, batch
+from sphwave_cli.sweep.results import final_state, front_errors
 
 G = 9.81
 END_TIME = 0.75  # t* = 3.32: past the experiment's last front point
@@ -107,7 +108,7 @@ def dam_break_row(case: SweepCase, record: dict) -> dict:
     t_star, x_star, h_star = dam_break_dimensionless(data[:, 0], data[:, 1], data[:, 2], a, G)
     err = front_errors(folder)
     end = final_state(folder)
-    fluid = end.kind == 0
+    fluid = end.kind == Kind.FLUID
     e1 = sum(mechanical_energy(end, G))
     n = round(a / case.params["particles.dx"])
     return {"dx": a / n, "n_per_a": n, "particles": summary["particles"]["total"],
@@ -134,7 +135,7 @@ def still_row(case: SweepCase, record: dict) -> dict:
     late = data[:, 0] >= end_time - 0.5
     p_mean = float(np.nanmean(data[late, 1]))
     end = final_state(folder)
-    fluid = end.kind == 0
+    fluid = end.kind == Kind.FLUID
     speed = np.hypot(end.vx[fluid], end.vy[fluid])
     return {"hydrostatic_error_pct": 100.0 * abs(p_mean / (1000.0 * G * (1.0 - y_probe)) - 1.0),
             "hydrostatic_signed_pct": 100.0 * (p_mean / (1000.0 * G * (1.0 - y_probe)) - 1.0),
@@ -145,9 +146,7 @@ def still_row(case: SweepCase, record: dict) -> dict:
 
 
 def _summary(folder: Path) -> dict:
-    import json
-
-    return json.loads((folder / "summary.json").read_text())
+    return read_summary(folder, strict=True)
 
 
 def run_all(cases, work, args, name):

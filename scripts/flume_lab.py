@@ -3,7 +3,7 @@
 case against its linear prediction.
 
 Each study runs ``sphwave run`` on a shipped case with a few ``--set`` overrides (so the runs
-are exactly the command line's), analyses the gauges with ``sphwave_cli.wave_analysis`` and
+are exactly the command line's), analyses the gauges with ``sphwave_cli.analysis.waves`` and
 writes ``BENCH_DIR/flume_<study>.md`` and ``.json`` (with the commands, the machine and the
 runs' cost) and PNG pictures. The studies:
 
@@ -58,8 +58,8 @@ import numpy as np
 from sphwave_cli.case import load_case
 from sphwave_cli.errors import SphwaveError
 from sphwave_cli.machine import describe_machine
-from sphwave_cli.output.run_folder import read_run_folder
-from sphwave_cli.wave_analysis import (SingularSpacing, beat_variation, correlation_and_lag,
+from sphwave_cli.output.run_folder import read_run_folder, read_summary
+from sphwave_cli.analysis.waves import (SingularSpacing, beat_variation, correlation_and_lag,
                                        decay_fit, harmonic_amplitudes, peak_period,
                                        reflection_return_time, regular_reflection,
                                        regular_theory, significant_height,
@@ -97,9 +97,8 @@ class Lab:
         for s in sets:
             cmd += ["--set", s]
         shown = " ".join(c if " " not in c and '"' not in c else f"'{c}'" for c in cmd)
-        done = out / "summary.json"
-        if not (self.args.reuse and done.exists()
-                and json.loads(done.read_text()).get("status") == "finished"):
+        done = read_summary(out)
+        if not (self.args.reuse and done is not None and done.get("status") == "finished"):
             print("running:", shown, flush=True)
             res = subprocess.run([sys.executable, "-m", "sphwave_cli", *cmd[1:]], cwd=ROOT)
             if res.returncode != 0:
@@ -160,19 +159,20 @@ def irregular_window(case, x):
     """The time from which a wave reflected at the beach toe can be back at the gauge x: the
     earliest over the segments of ``t_i + (2 x_toe - x0 - x) / c_g(omega_i)`` (each segment's
     front at its group speed; the beach's reflection before the toe is none)."""
-    from sphwave_cli.wavemaker.factory import gravity, paddle_depth
+    from sphwave_cli.case.derived import Derived
     from sphwave_cli.wavemaker.theory import group_speed
 
     wm = case.wavemaker
     toe = min(min(p[0] for p in w.points) for w in case.geometry.walls) if case.geometry.walls \
         else case.geometry.tank.x0 + case.geometry.tank.width
-    cg = group_speed(np.asarray(wm.omega), paddle_depth(case), gravity(case))
+    derived = Derived.from_case(case)
+    cg = group_speed(np.asarray(wm.omega), derived.paddle_depth, derived.g)
     return float(np.min(np.asarray(wm.t_start) + (2 * toe - wm.x0 - x) / cg))
 
 
 def study_irregular(lab):
+    from sphwave_cli.case.derived import Derived
     from sphwave_cli.viz.plot import plot_elevation, plot_elevation_spectra
-    from sphwave_cli.wavemaker.factory import gravity, paddle_depth
 
     folder, shown, summary = lab.run("irregular", IRREGULAR, [])
     case = folder.case
@@ -183,9 +183,10 @@ def study_irregular(lab):
     t = meas[:, 0]
     pred_t = np.column_stack([np.interp(t, pred[:, 0], pred[:, j]) for j in range(1, pred.shape[1])])
     rows = []
+    derived = Derived.from_case(case)
     for j, x in enumerate(case.gauges.elevation_x):
         m, p = meas[:, j + 1], pred_t[:, j]
-        front = (x - case.wavemaker.x0) / math.sqrt(gravity(case) * paddle_depth(case))
+        front = (x - case.wavemaker.x0) / math.sqrt(derived.g * derived.paddle_depth)
         t_end = irregular_window(case, x)
         for label, (a, b) in (("linear window", (front, t_end)), ("whole record", (0.0, t[-1]))):
             inside = (t >= a) & (t <= b) & np.isfinite(m)
@@ -257,7 +258,7 @@ def study_second_order(lab):
             a2.append(abs(amps[1]))
             z2.append(amps[1])
         ok = np.isfinite(h)
-        from sphwave_cli.wave_analysis import separate_waves
+        from sphwave_cli.analysis.waves import separate_waves
         from sphwave_cli.wavemaker.theory import stokes_second_harmonic, wavenumber
 
         k2 = wavenumber(2 * theory.omega, theory.depth)
@@ -472,7 +473,7 @@ def study_long(lab):
 
 
 def _target_x(folder, t):
-    from sphwave_cli.wavemaker.factory import paddle_signal
+    from sphwave_cli.setup.wavemaker import paddle_signal
 
     return paddle_signal(folder.case, folder.case_dir).position(t)
 

@@ -34,9 +34,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
 
-from sphwave_cli.machine import cpu_model  # noqa: E402
+from sphwave_cli.machine import cpu_model
 
 # The default selection: the in-process unit tests of the model and the whole-run physics
 # checks and pins (the command-line, rendering, fault and fuzz tests exercise other things
@@ -178,6 +177,52 @@ MUTATIONS = [
     Mutation("case_key_drift", "cases/regular_wave.toml",
              "stroke = 0.1\n", "strok = 0.1\n",
              "a shipped case file with a misspelt key"),
+    # the flume lab (issue 22): linear prediction, Madsen second order, reflection analysis
+    Mutation("prediction_in_phase_with_displacement", "sphwave_cli/wavemaker/prediction.py",
+             "progressive = 1j * np.asarray(piston_transfer(k * self.depth))",
+             "progressive = np.asarray(piston_transfer(k * self.depth))",
+             "linear prediction's progressive wave in phase with the paddle displacement, not "
+             "its velocity", tests=["tests/unit/test_prediction.py"]),
+    Mutation("prediction_travels_backwards", "sphwave_cli/wavemaker/prediction.py",
+             "f[:, keep] = progressive[None, :] * np.exp(-1j * np.outer(self.x, k))",
+             "f[:, keep] = progressive[None, :] * np.exp(1j * np.outer(self.x, k))",
+             "predicted wave travelling towards the paddle", tests=["tests/unit/test_prediction.py"]),
+    Mutation("madsen_sign", "sphwave_cli/wavemaker/theory.py",
+             "3.0 * cosh_over_sinh3 - 2.0 / piston_transfer(kh))",
+             "3.0 * cosh_over_sinh3 + 2.0 / piston_transfer(kh))",
+             "Madsen's second-harmonic amplitude with + 2 / m1", tests=["tests/unit/test_prediction.py",
+                                                                     "tests/unit/test_wavemaker.py"]),
+    Mutation("madsen_32h_as_16h", "sphwave_cli/wavemaker/theory.py",
+             "return float(wave_height) ** 2 / (32.0 * float(depth)) * (",
+             "return float(wave_height) ** 2 / (16.0 * float(depth)) * (",
+             "Madsen's A2 twice too large", tests=["tests/unit/test_prediction.py",
+                                                   "tests/unit/test_wavemaker.py"]),
+    Mutation("reflection_same_direction", "sphwave_cli/analysis/waves.py",
+             "    m = np.exp(-1j * np.outer(x, kappa))",
+             "    m = np.exp(-1j * np.outer(x, np.abs(kappa)))",
+             "incident/reflected separation with both waves travelling in +x",
+             tests=["tests/unit/test_wave_analysis.py"]),
+    # the impact metrics (issue 20 item 1)
+    Mutation("impact_half_max_0_6", "sphwave_cli/analysis/impact.py",
+             "    half = 0.5 * raw.value", "    half = 0.6 * raw.value",
+             "rise and decay times at 60 % of the peak, not half", tests=["tests/unit/test_impact.py"]),
+    Mutation("impact_window_from_rise", "sphwave_cli/analysis/impact.py",
+             "integrate(t, p, raw.arrival, raw.arrival + impulse_window)",
+             "integrate(t, p, rise_start, rise_start + impulse_window)",
+             "fixed-window impulse from the half-maximum crossing, not the onset",
+             tests=["tests/unit/test_impact.py"]),
+    Mutation("impact_right_point_sum", "sphwave_cli/analysis/impact.py",
+             "    return float(np.sum(0.5 * (values[1:] + values[:-1]) * np.diff(times)))",
+             "    return float(np.sum(values[1:] * np.diff(times)))",
+             "impulse by a right-point sum, not the trapezoid", tests=["tests/unit/test_impact.py"]),
+    Mutation("impact_dry_face_nan", "sphwave_cli/analysis/impact.py",
+             "    p = np.nan_to_num(np.asarray(p, float), nan=0.0)\n    a, b",
+             "    p = np.asarray(p, float)\n    a, b",
+             "a dry face (NaN) poisons the impulse", tests=["tests/unit/test_impact.py"]),
+    Mutation("impact_short_window_allowed", "sphwave_cli/analysis/impact.py",
+             "    if not window >= step:", "    if False:",
+             "a moving average shorter than the sampling step accepted",
+             tests=["tests/unit/test_impact.py"]),
 ]
 
 

@@ -1,6 +1,6 @@
 """Pressure noise of the dam break: the speckle of the pressure field at t = 0.45 s, by model.
 
-The measure (``analysis.pressure_noise``): the RMS over fluid particles of the difference
+The measure (``analysis.flow.pressure_noise``): the RMS over fluid particles of the difference
 between a particle's pressure and the mean over the fluid within 2h of it, in units of
 rho0 g 2a (the column's hydrostatic pressure at the bed). The README's image of the paper's
 model at t = 0.45 s (the surge running along the bed) is the one the measure was made for.
@@ -14,22 +14,20 @@ from __future__ import annotations
 
 import argparse
 import csv
-import math
 import sys
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from sphwave_cli.analysis import pressure_noise  # noqa: E402
-from sphwave_cli.case import load_case  # noqa: E402
-from sphwave_cli.machine import describe_machine  # noqa: E402
-from sphwave_cli.particles import Kind  # noqa: E402
-from sphwave_cli.setup.geometry import build_scene  # noqa: E402
-from sphwave_cli.solver.simulation import Simulation  # noqa: E402
+from sphwave_cli.analysis.flow import pressure_noise
+from sphwave_cli.case import load_case
+from sphwave_cli.machine import describe_machine
+from sphwave_cli.particles import Kind
+from sphwave_cli.setup.geometry import build_scene
+from sphwave_cli.solver.simulation import Simulation
 
 CASE = ROOT / "cases" / "dambreak.toml"
 # The dam-break case file states h = 1.3 dx and the MLS filter explicitly, and explicit keys win
@@ -62,7 +60,7 @@ def measure(name, overrides, dx, t_end, threads):
     fluid = f["kind"] == Kind.FLUID
     derived = scene.derived
     height = case.geometry.blocks[0].height
-    scale = derived.rho0 * math.hypot(*derived.gravity) * height
+    scale = derived.rho0 * derived.g * height
     noise = pressure_noise(f["x"], f["y"], f["p"], fluid, 2.0 * derived.h, scale)
     rho_dev = float(np.abs(f["rho"][fluid] / derived.rho0 - 1.0).max())
     resolved = (f"{case.particles.kernel} h = {case.particles.h_factor:g} dx, {case.boundary.model} "
@@ -109,7 +107,7 @@ def write(out: Path, rows, argv, args):
              f"Command: `python scripts/pressure_noise.py {' '.join(argv)}`  ",
              f"Machine: {describe_machine()}, {args.threads} thread(s)  ",
              "Noise: RMS over the fluid of p minus its mean over the fluid within 2h, over "
-             "rho0 g 2a (`analysis.pressure_noise`).", "",
+             "rho0 g 2a (`analysis.flow.pressure_noise`).", "",
              "| model | what | as run | dx | noise | max density dev now | over the run | steps | "
              "wall s |", "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:

@@ -4,7 +4,7 @@ A linear sloshing mode of a closed tank (``cases/standing_wave.toml``: d = 0.5 m
 a = 0.05 m, T = 1.649 s) is started from linear theory's velocity field and followed for
 several periods, once per ingredient switched. The physical viscous decay of water is
 negligible (gamma = 2 nu k^2 = 8e-6 1/s), so the decay measured is the scheme's own. The decay
-rate gamma is fitted to the peaks of the fluid's kinetic energy (``analysis.standing_wave_decay``)
+rate gamma is fitted to the peaks of the fluid's kinetic energy (``analysis.flow.standing_wave_decay``)
 and reported as the amplitude lost per period and the equivalent viscosity
 nu_eff = gamma / (2 k^2).
 
@@ -25,13 +25,13 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
 
-from sphwave_cli.analysis import standing_wave_decay  # noqa: E402
-from sphwave_cli.case import load_case  # noqa: E402
-from sphwave_cli.machine import describe_machine  # noqa: E402
-from sphwave_cli.output.gauges import read_gauge_csv  # noqa: E402
-from sphwave_cli.run import read_summary, run_case  # noqa: E402
+from sphwave_cli.analysis.flow import standing_wave_decay
+from sphwave_cli.case import load_case
+from sphwave_cli.case.derived import Derived
+from sphwave_cli.machine import describe_machine
+from sphwave_cli.output.run_folder import read_gauge_csv, read_summary
+from sphwave_cli.run import run_case
 
 CASE = ROOT / "cases" / "standing_wave.toml"
 
@@ -91,7 +91,7 @@ def run_variant(name, overrides, dx, periods, threads, work: Path) -> dict:
     case = load_case(CASE, overrides + [f"particles.dx={dx}"])
     sw = case.standing_wave
     width, depth = case.geometry.tank.width, case.geometry.blocks[0].height
-    g = math.hypot(*case.fluid.gravity)
+    g = Derived.from_case(case).g
     k = sw.mode * math.pi / width
     period = 2.0 * math.pi / math.sqrt(g * k * math.tanh(k * depth))
     case = load_case(CASE, overrides + [f"particles.dx={dx}", f"end_time={periods * period}"])

@@ -10,7 +10,7 @@
   particles (the dynamic boundary keeps fluid near r0 ~ dx from them);
 * dam-break column height: the same on vertical lines dx/2 to 3 dx from the back wall;
 * pressure at points: Shepard-normalised kernel interpolation over fluid neighbours;
-* wall pressure sensors: that pressure averaged over a sensor's circular face (``PressureSensor``).
+* wall pressure sensors: that pressure averaged over a sensor's circular face (``SensorProbe``).
 """
 from __future__ import annotations
 
@@ -53,7 +53,7 @@ class _Line:
         return self.origin + frac * (self.end - self.origin)  # NaN-safe: NaN propagates
 
 
-class PressureSensor:
+class SensorProbe:
     r"""A pressure transducer flush with a wall: the SPH pressure averaged over its circular face.
 
     The flow is 2D, the same across the tank's breadth, so over a disc of radius R centred on
@@ -81,15 +81,11 @@ class PressureSensor:
     reach, and the average is NaN while any node is (the face not wetted all over). Where to
     sample matters for SPH: the repulsive walls (Eq. 14) keep the fluid about dx off the wall
     particles, which sit dx/2 behind the face, so at the face itself the fluid fraction is
-    small (measured in the impact above: median 0.03 at the sensor 3 mm above the bed, in the
-    corner, and 0.15 at 15 and 30 mm) and the normalised sum is the pressure of the nearest
-    particles, between about dx/2 and 2h from the wall, carried to it. Sampling further in
-    weighs particles further from the wall. Measured at dx = 10 mm, the four sensors of the
-    case at offsets 0, dx/2, dx and 2 dx in one run (bench/impact_sensor_offset.md): the
-    first-impact peaks of the 1 ms average change by -11 to -1 % at dx/2, -25 to -3 % at dx
-    and -37 to +9 % at 2 dx, against a factor 3 to 9 between the model and the experiment;
-    the mean over the first 20 ms after the arrival rises with the offset at the three lowest
-    sensors (21 -> 36 mbar at the lowest). The default is 0, on the face, where a flush
+    small and the normalised sum is the pressure of the nearest particles, between about dx/2
+    and 2h from the wall, carried to it. Sampling further in weighs particles further from the
+    wall. How much the offset moves the peaks and means, against the model's distance from
+    the experiment, is measured in bench/impact_sensor_offset.md
+    (``scripts/check_impact_pressure.py --offsets``). The default is 0, on the face, where a flush
     transducer reads; the choice does not decide the comparison with the experiment.
     """
 
@@ -118,14 +114,14 @@ def _max_of(values):
     return max(values) if values else float("nan")
 
 
-class Gauges:
+class GaugeSeries:
     """The gauges of one CSV file: column names and a ``measure(sim)`` giving one row."""
 
     def __init__(self, filename, columns, measure):
         self.filename, self.columns, self.measure = filename, columns, measure
 
 
-def build_gauges(case, scene) -> list[Gauges]:
+def build_gauges(case, scene) -> list[GaugeSeries]:
     """Every gauge the case asks for, grouped by output file."""
     g = case.gauges
     dx = scene.derived.dx
@@ -145,14 +141,14 @@ def build_gauges(case, scene) -> list[Gauges]:
         surge_cols.append("column_height")
         surge.append(lambda sim: _max_of([line.crossing(sim)[1] for line in backs]) - scene.bed_y)
     if surge:
-        out.append(Gauges("gauges_surge.csv", surge_cols, lambda sim: [m(sim) for m in surge]))
+        out.append(GaugeSeries("gauges_surge.csv", surge_cols, lambda sim: [m(sim) for m in surge]))
     if g.elevation_x:
         datum = g.datum if g.datum is not None else scene.derived.still_water_level
         lines = [_Line(x, ymax, x, ymin, ds) for x in g.elevation_x]
-        out.append(Gauges("gauges_elevation.csv", [elevation_column(x) for x in g.elevation_x],
+        out.append(GaugeSeries("gauges_elevation.csv", [elevation_column(x) for x in g.elevation_x],
                           lambda sim: [float(line.crossing(sim)[1]) - datum for line in lines]))
     if g.pressure_sensors:
-        sensors = [PressureSensor(s.x, s.y, s.diameter, s.normal, s.offset, scene.derived.h)
+        sensors = [SensorProbe(s.x, s.y, s.diameter, s.normal, s.offset, scene.derived.h)
                    for s in g.pressure_sensors]
         px = np.concatenate([s.px for s in sensors])
         py = np.concatenate([s.py for s in sensors])
@@ -162,20 +158,20 @@ def build_gauges(case, scene) -> list[Gauges]:
             p = np.split(sample(sim, px, py)[1], cuts)
             return [s.average(ps) for s, ps in zip(sensors, p)]
 
-        out.append(Gauges("gauges_sensors.csv",
+        out.append(GaugeSeries("gauges_sensors.csv",
                           [f"p_sensor{i + 1}" for i in range(len(sensors))], read_sensors))
     if g.pressure_points:
         pts = np.asarray(g.pressure_points, float)
-        out.append(Gauges("gauges_pressure.csv", [f"p_x{x:g}_y{y:g}" for x, y in pts],
+        out.append(GaugeSeries("gauges_pressure.csv", [f"p_x{x:g}_y{y:g}" for x, y in pts],
                           lambda sim: sample(sim, pts[:, 0], pts[:, 1])[1].tolist()))
     if g.energy:
-        from sphwave_cli.analysis import mechanical_energy
+        from sphwave_cli.analysis.flow import mechanical_energy
 
-        g_abs = float(np.hypot(*case.fluid.gravity))
-        out.append(Gauges("gauges_energy.csv", ["kinetic", "potential"],
+        g_abs = scene.derived.g
+        out.append(GaugeSeries("gauges_energy.csv", ["kinetic", "potential"],
                           lambda sim: list(mechanical_energy(sim, g_abs, scene.bed_y))))
     if case.absorption is not None and case.wavemaker is not None:
-        out.append(Gauges("gauges_paddle.csv", PADDLE_COLUMNS, _paddle_row))
+        out.append(GaugeSeries("gauges_paddle.csv", PADDLE_COLUMNS, _paddle_row))
     return out
 
 
@@ -193,7 +189,7 @@ class GaugeWriter:
     """Samples every gauge on its schedule and keeps each CSV complete on disk: the whole file
     is rewritten atomically at most every ``flush_seconds`` of wall time and at the end."""
 
-    def __init__(self, out_dir, gauges: list[Gauges], interval, flush_seconds=5.0, rows=None):
+    def __init__(self, out_dir, gauges: list[GaugeSeries], interval, flush_seconds=5.0, rows=None):
         self.out_dir = Path(out_dir)
         self.gauges = gauges
         self.schedule = TimeInterval(interval)
@@ -240,12 +236,3 @@ def csv_text(columns, rows) -> str:
     for row in rows:
         writer.writerow([f"{row[0]:.6f}"] + [f"{v:.6g}" for v in row[1:]])
     return buf.getvalue()
-
-
-def read_gauge_csv(path):
-    """(columns, array) of a gauge CSV."""
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader)
-        data = np.array([[float(v) for v in row] for row in reader], dtype=float)
-    return header, data.reshape(-1, len(header))

@@ -27,10 +27,11 @@ from pathlib import Path
 
 import numpy as np
 
-from sphwave_cli.analysis import read_experiment
+from sphwave_cli.analysis.flow import read_experiment
 from sphwave_cli.errors import OutputError
-from sphwave_cli.output.gauges import read_gauge_csv
-from sphwave_cli.output.run_folder import RunFolder, read_run_folder
+from sphwave_cli.case.derived import Derived
+from sphwave_cli.case.schema import Case
+from sphwave_cli.output.run_folder import RunFolder, read_gauge_csv, read_run_folder
 
 DEFAULT_SIZE = (1200, 800)  # pixels
 DPI = 100
@@ -39,12 +40,6 @@ EXPERIMENT_LABELS = {"dsph": "K&O 1996 (DualSPHysics digitisation)",
                      "spj": "K&O 1996 (Violeau 2012 digitisation)",
                      "pysph": "K&O 1996 (PySPH digitisation)"}
 EXPERIMENT_MARKERS = {"dsph": "o", "spj": "s", "pysph": "^"}
-
-
-def read_resolved_case(out_dir) -> dict:
-    """The parsed ``case.resolved.toml`` of a run (``output.run_folder`` reads it; raises
-    ``OutputError`` naming the file)."""
-    return read_run_folder(out_dir).document
 
 
 def _figure(size, nrows=1, ncols=1, sharex=True):
@@ -95,10 +90,10 @@ def plot_elevation(path, size=DEFAULT_SIZE, prediction=None):
 
 
 def plot_elevation_spectra(path, size=DEFAULT_SIZE, prediction=None):
-    """Figure of the variance density spectrum (Welch; ``wave_analysis.spectrum``) of each
+    """Figure of the variance density spectrum (Welch; ``analysis.waves.spectrum``) of each
     elevation gauge, with the prediction's beside it (when given). The axis spans three times
     the frequency of the measured peak."""
-    from sphwave_cli.wave_analysis import spectrum
+    from sphwave_cli.analysis.waves import spectrum
 
     header, data = read_gauge_csv(path)
     n = len(header) - 1
@@ -128,7 +123,7 @@ def elevation_prediction(folder: RunFolder, times):
     not): read from the run's ``gauges_elevation_linear.csv`` when it has one, else computed
     from its case at the measured times."""
     from sphwave_cli.errors import SphwaveError
-    from sphwave_cli.wavemaker.prediction import predict_case_gauges
+    from sphwave_cli.setup.wavemaker import predict_case_gauges
 
     if folder.case.wavemaker is None:
         return None, "the case has no [wavemaker]"
@@ -158,21 +153,21 @@ def plot_pressure(path, size=DEFAULT_SIZE):
     return _panels(size, data[:, 0], series, "p (kPa)", "pressure")
 
 
-def dam_break_scales(case: dict) -> dict:
-    """Scales of the dimensionless dam-break variables from a resolved case: column width a,
-    height H0, back face x, gravity g, and whether the column is the experiment's (H0 = 2a,
-    against the tank's back wall)."""
-    block = case["geometry"]["blocks"][0]
-    a, h0, x_back = float(block["width"]), float(block["height"]), float(block["x0"])
-    g = math.hypot(*case["fluid"]["gravity"])
-    tank = case["geometry"].get("tank")
-    dx = float(case["particles"]["dx"])
-    against_wall = tank is None or abs(float(tank["x0"]) - x_back) <= dx
+def dam_break_scales(case: Case) -> dict:
+    """Scales of the dimensionless dam-break variables from a run's case: column width a,
+    height H0, back face x, gravity g (``Derived.g``), and whether the column is the
+    experiment's (H0 = 2a, against the tank's back wall)."""
+    block = case.geometry.blocks[0]
+    a, h0, x_back = float(block.width), float(block.height), float(block.x0)
+    g = Derived.from_case(case).g
+    tank = case.geometry.tank
+    dx = float(case.particles.dx)
+    against_wall = tank is None or abs(float(tank.x0) - x_back) <= dx
     return {"a": a, "H0": h0, "x_back": x_back, "g": g,
             "experiment": against_wall and abs(h0 / a - 2.0) < 0.02}
 
 
-def plot_surge(path, case: dict, size=DEFAULT_SIZE):
+def plot_surge(path, case: Case, size=DEFAULT_SIZE):
     """Figure of ``gauges_surge.csv`` (``front_x`` and/or ``column_height``) in X*, H*, t*."""
     header, data = read_gauge_csv(path)
     s = dam_break_scales(case)
@@ -206,7 +201,7 @@ def wavemaker_motion(folder: RunFolder):
     """((t, x, u), None) of the run's wavemaker, or (None, why not) when it has none or its
     series file cannot be found (looked for where the case was, then in the run folder and
     the current folder)."""
-    from sphwave_cli.wavemaker.factory import paddle_signal
+    from sphwave_cli.setup.wavemaker import paddle_signal
     from sphwave_cli.wavemaker.signals import motion_table
 
     case = folder.case
@@ -268,7 +263,7 @@ def plot_run(out_dir, png_dir=None, size=None) -> tuple[list[Path], list[str]]:
     if min(size) < 100:
         raise OutputError(f"--size {size[0]} {size[1]}: both must be >= 100 pixels")
     folder = read_run_folder(out_dir)
-    case = folder.document
+    case = folder.case
     figures = []
     notes = []
     elevation = out_dir / "gauges_elevation.csv"

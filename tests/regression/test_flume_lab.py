@@ -16,13 +16,13 @@ import tomli_w
 
 from conftest import CASES, run_cli
 from sphwave_cli.case import load_case
-from sphwave_cli.output.gauges import read_gauge_csv
+from sphwave_cli.output.run_folder import read_gauge_csv
 from sphwave_cli.output.run_folder import read_run_folder
 from sphwave_cli.output.vtu import read_pvd
 from sphwave_cli.particles import Kind
 from sphwave_cli.run import prepare
 from sphwave_cli.solver.simulation import Simulation
-from sphwave_cli.wavemaker.factory import paddle_signal
+from sphwave_cli.setup.wavemaker import paddle_signal
 
 REGULAR = CASES / "regular_wave.toml"
 DAMBREAK = CASES / "dambreak_coarse.toml"
