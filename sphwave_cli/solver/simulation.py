@@ -212,6 +212,8 @@ class Simulation:
             state.update(rate_a_over_h=self.last_rates[0], rate_nu_t=self.last_rates[1],
                          rate_mu_max=self.mu_max)
         s = self.stats
+        # the cell numbering the pair loop sums in (chosen at the last re-sort)
+        state.update(band_along_x=self.band_grid.along_x)
         state.update(t=self.t, step_count=self.step_count, paddle_x=self.paddle_x,
                      signal_speed=self.signal_speed, steps=s.steps, dt_min=s.dt_min,
                      dt_max=s.dt_max, max_density_deviation=s.max_density_deviation,
@@ -235,6 +237,7 @@ class Simulation:
                 getattr(self.rates, k)[:] = state[f"rate_{k}"]
             self.last_rates = (float(state["rate_a_over_h"]), float(state["rate_nu_t"]))
             self.mu_max = float(state["rate_mu_max"])
+        self.band_grid.set_axis(bool(state["band_along_x"]))
         self.t, self.step_count = float(state["t"]), int(state["step_count"])
         self.paddle_x, self.signal_speed = float(state["paddle_x"]), float(state["signal_speed"])
         s = self.stats

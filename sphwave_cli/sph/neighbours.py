@@ -112,9 +112,10 @@ class BandGrid:
                                CellGrid(swapped, support, max(self.n_solid, 1), reach))
         self.stripe = float(support)  # a stripe is ``reach`` cells of side support / reach
         self.fixed = along_x
-        self._set_axis((xmax - xmin) >= (ymax - ymin) if along_x is None else bool(along_x))
+        self.set_axis((xmax - xmin) >= (ymax - ymin) if along_x is None else bool(along_x))
 
-    def _set_axis(self, along_x):
+    def set_axis(self, along_x):
+        """Number the cells along x (True) or y (False)."""
         self.along_x = along_x
         self.fluid, self.solid = self._grids[along_x]
         self.reach = self.fluid.reach
@@ -129,7 +130,7 @@ class BandGrid:
         xmin, _, ymin, _ = self.bounds
         along_x = (np.unique(((x[:nf] - xmin) // self.stripe).astype(np.int64)).size
                    >= np.unique(((y[:nf] - ymin) // self.stripe).astype(np.int64)).size)
-        self._set_axis(bool(along_x))
+        self.set_axis(bool(along_x))
 
     def build(self, x, y):
         nf = self.n_fluid

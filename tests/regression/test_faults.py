@@ -25,10 +25,16 @@ def final_state(out):
     return entries, meshio.read(out / entries[-1][1])
 
 
-def test_resume_is_bit_for_bit(tmp_path):
+# the wave model with PEC carries the last step's rates over (checkpointed with the state)
+WAVE_PEC = ["--set", "model='wave'", "--set", "time.integrator='pec'"]
+
+
+@pytest.mark.parametrize("model", [[], WAVE_PEC], ids=["paper", "wave_pec"])
+def test_resume_is_bit_for_bit(tmp_path, model):
     whole, part = tmp_path / "whole", tmp_path / "part"
-    assert run_cli("run", COARSE, "--out", whole, *ARGS).returncode == 0
-    res = run_cli("run", COARSE, "--out", part, "--max-steps", "250", *ARGS)
+    args = ARGS + model
+    assert run_cli("run", COARSE, "--out", whole, *args).returncode == 0
+    res = run_cli("run", COARSE, "--out", part, "--max-steps", "250", *args)
     assert res.returncode == 0 and "max_steps" in res.stderr
     assert json.loads((part / "summary.json").read_text())["status"] == "max_steps"
     res = run_cli("run", "--resume", part, "-q")
