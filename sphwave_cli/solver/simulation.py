@@ -100,10 +100,12 @@ class Simulation:
         self.adami = terms.wall_model == "adami"
         if not self.adami:
             self.walls = dynamic_walls(*terms.repulsive)
-        elif terms.no_slip:  # the velocity the no-slip viscous terms see (solids' entries)
-            self.walls = AdamiNoSlip(np.zeros(n), np.zeros(n))
-        else:
-            self.walls = AdamiFreeSlip()
+        else:  # with the Eq. 14 force as a backstop when the case asks for it
+            backstop = (terms.repulsive[0] ** 2, terms.repulsive[1]) if terms.repulsive else (0.0, 0.0)
+            if terms.no_slip:  # the velocity the no-slip viscous terms see (solids' entries)
+                self.walls = AdamiNoSlip(np.zeros(n), np.zeros(n), *backstop)
+            else:
+                self.walls = AdamiFreeSlip(*backstop)
         self.band_grid = BandGrid(scene.grid_bounds, 2.0 * scene.derived.h_max, n_fluid,
                                   n - n_fluid, reach=CELL_REACH)
         # the cell list of every particle together: gauges, probes and the density filter

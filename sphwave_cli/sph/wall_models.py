@@ -9,7 +9,8 @@ r"""The wall models, as the pair loop sees a fluid particle a next to a wall or 
   mirror the fluid's: without them the truncated sum drains the density of the fluid along the
   wall). No slip: the viscous terms see the velocity mirrored through the wall,
   :math:`2\mathbf u_w - \tilde{\mathbf u}_w`, which the wall pass writes into ``u``, ``v``;
-  free slip: no viscous terms between fluid and wall.
+  free slip: no viscous terms between fluid and wall. Optionally the Eq. 14 force as a
+  backstop (``boundary.repulsive``): r0_2 = D = 0 when it is off (its test then never passes).
 """
 from typing import NamedTuple
 
@@ -32,10 +33,13 @@ def dynamic_walls(r0: float, D: float) -> DynamicWalls:
 class AdamiNoSlip(NamedTuple):
     u: np.ndarray  # the velocity the viscous terms see for each wall particle
     v: np.ndarray
+    r0_2: float = 0.0  # the Eq. 14 backstop's r0^2 (0: none)
+    D: float = 0.0
 
 
 class AdamiFreeSlip(NamedTuple):
-    pass
+    r0_2: float = 0.0
+    D: float = 0.0
 
 
 def wall_velocity_difference(walls, p_du, p_dv, vx_a, vy_a, j):
@@ -71,8 +75,8 @@ def _velocity(walls, p_du, p_dv, vx_a, vy_a, j):
 def _force(walls, dx, dy, r2):
     if instance_of(walls, DynamicWalls):
         return lambda walls, dx, dy, r2: repulsive_force(walls.r0_2, walls.D, dx, dy, r2)
-    if _adami(walls):
-        return lambda walls, dx, dy, r2: (0.0, 0.0)
+    if _adami(walls):  # the backstop, when there is one
+        return lambda walls, dx, dy, r2: repulsive_force(walls.r0_2, walls.D, dx, dy, r2)
 
 
 @overload(extrapolated, inline="always")
