@@ -184,7 +184,7 @@ def _check_model(case: Case, errors: list[str]) -> None:
         errors.append("time.integrator: 'verlet' with particles.kernel = 'wendland' and "
                       "physics.density_diffusion > 0 is unstable (the leapfrog amplifies the "
                       "diffusion's parasitic mode: still water blew up within 1.6 s); use "
-                      "'symplectic'")
+                      "'pec' (one force evaluation a step) or 'symplectic' (two)")
     if ph.density_diffusion_form != "molteni" and ph.density_diffusion == 0.0:
         errors.append(f"physics.density_diffusion_form: {ph.density_diffusion_form!r} needs "
                       "physics.density_diffusion > 0 (0.1 is usual)")

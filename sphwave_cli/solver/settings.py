@@ -1,8 +1,11 @@
 """What the solver steps with, taken from the case and its derived values once, at set-up.
 
-``PairTerms`` is what the pair loop takes (``None`` means off and is compiled out); ``Stepping``
-is the rest of what a step needs (integrator, Eq. 12 factors, filter, guard). The time loop
-reads these and never the case.
+``PairTerms`` says which pair terms are on and with what coefficients (``None``: off), from
+which ``Simulation`` builds the pair loop's typed terms (``sph.terms``: ``Off()`` where off, so
+the term is compiled out); ``Stepping`` is the rest of what a step needs (integrator, Eq. 12
+factors, filter, guard). The steps read these; the case itself is read only at set-up (the
+absorbing paddle and the damping zone take their own settings from it there) and by the
+writers.
 """
 from __future__ import annotations
 

@@ -58,10 +58,16 @@ def wall_pass(kernel, particles, grid, walls, state, drho):
     volume from its fluid neighbours (the particle arrays are overwritten for the solids only)
     and, for no slip, the mirrored velocity into the wall model's arrays; with dynamic walls,
     its continuity rate into ``drho``."""
-    # the body is a function of its own: numba loses writes made to a tuple's arrays directly
-    # in (or inlined into) a parallel loop's body
-    for s in prange(particles.x.shape[0] - grid.n_fluid):
-        _wall_particle(grid.n_fluid + s, s, kernel, particles, grid, walls, state, drho)
+    # Wall particles are dealt to the threads in turn: only those near fluid have work, and
+    # they lie together (the floor under the water, not the wall above it), so equal blocks
+    # would not be equal work. Each is independent: the result does not depend on the dealing.
+    # The body is a function of its own: numba loses writes made to a tuple's arrays directly
+    # in (or inlined into) a parallel loop's body.
+    n_solid = particles.x.shape[0] - grid.n_fluid
+    lanes = grid.threads
+    for lane in prange(lanes):
+        for s in range(lane, n_solid, lanes):
+            _wall_particle(grid.n_fluid + s, s, kernel, particles, grid, walls, state, drho)
 
 
 @njit(cache=True, error_model="numpy", fastmath=True)
