@@ -4,6 +4,8 @@
     python scripts/stress.py            # the full matrix (about 40 min on one core)
     python scripts/stress.py --quick    # shorter end times (a few minutes)
     python scripts/stress.py --only still,gap
+    python scripts/stress.py --quick --set model=wave --set particles.h_factor=2.0 \
+        --set physics.density_filter=none     # every scene with the wave model
 
 Every scene runs on the sweep engine (``sphwave_cli.sweep``: each one a ``sphwave run`` process
 on Dask, the same outputs as the command line), ``--workers`` at a time (default: cores //
@@ -14,7 +16,8 @@ final state (the checkpoint written when it ended).
 
 Prints a table and writes ``bench/stress.csv`` and ``bench/stress.md``: scene, settings,
 outcome (finished / stopped by the guard / crashed), steps, max density deviation %, fluid
-particles that crossed a wall, the largest speed against the physical bound of the scene, and
+particles inside solids (more than dx behind a wall's face, ``sphwave_cli.setup.solids``) at
+the end and the most at the output times (the run's summary), the largest speed against the physical bound of the scene, and
 the mass error. A crash (any exception other than the guard's) is a bug; a guard stop is a
 diagnosis, with its message.
 """
@@ -159,7 +162,7 @@ def scenes(quick):
     return out
 
 
-def scene_case(name, src, overrides, end_time, scenes_dir: Path) -> SweepCase:
+def scene_case(name, src, overrides, end_time, scenes_dir: Path, extra=()) -> SweepCase:
     """A scene as a sweep case; a scene given as TOML text is written to ``scenes_dir``."""
     if isinstance(src, str):
         scenes_dir.mkdir(parents=True, exist_ok=True)
@@ -168,7 +171,9 @@ def scene_case(name, src, overrides, end_time, scenes_dir: Path) -> SweepCase:
             path.write_text(src)
     else:
         path = src
-    return SweepCase(path, {**batch.overrides_dict(overrides), "end_time": end_time}, {"output.snapshots": False},
+    # ``extra`` (--set) first: a scene's own settings win over it (h1.0 keeps its h)
+    return SweepCase(path, {**batch.overrides_dict(list(extra) + list(overrides)),
+                            "end_time": end_time}, {"output.snapshots": False},
                      label=name)
 
 
@@ -203,7 +208,11 @@ def scene_row(case: SweepCase, record: dict) -> dict:
             "steps": summary.get("steps", 0), "wall_s": summary.get("wall_time_s", math.nan),
             "particles": summary.get("particles", {}).get("total", len(p)),
             "max_density_dev_pct": summary.get("max_density_deviation_pct", math.nan),
-            "crossed_walls": crossed, "u_max": summary.get("max_fluid_speed") or 0.0,
+            "crossed_walls": crossed,
+            "max_inside_solids": summary.get("max_fluid_inside_solids", -1)
+            if summary.get("max_fluid_inside_solids") is not None else -1,
+            "first_inside_t": summary.get("fluid_inside_solids_first_t") or math.nan,
+            "u_max": summary.get("max_fluid_speed") or 0.0,
             "u_median_end": median, "mass_error": mass_error}
 
 
@@ -212,6 +221,8 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--only", default="", help="comma-separated scene names")
     ap.add_argument("--out", default=str(ROOT / "bench"))
+    ap.add_argument("--set", dest="extra", action="append", default=[], metavar="KEY=VALUE",
+                    help="an override for every scene, before its own (repeatable)")
     batch.add_arguments(ap, threads=1)
     args = ap.parse_args(argv)
     only = {s for s in args.only.split(",") if s}
@@ -219,20 +230,20 @@ def main(argv=None):
     started = time.time()
     with batch.work_folder(args, "stress") as work:
         chosen = [sc for sc in scenes(args.quick) if not only or sc[0] in only]
-        cases = [scene_case(name, src, overrides, end, work / "scenes")
+        cases = [scene_case(name, src, overrides, end, work / "scenes", args.extra)
                  for name, _, src, overrides, end, _ in chosen]
         t0 = time.perf_counter()
         records = batch.run_cases(cases, work / "runs", args, "scripts/stress.py")
         sweep_s = time.perf_counter() - t0
         print(f"{'scene':13s} {'outcome':22s} {'t end':>6s} {'steps':>7s} {'wall s':>7s} "
-              f"{'rho dev %':>9s} {'crossed':>7s} {'u_max/bound':>11s}", flush=True)
+              f"{'rho dev %':>9s} {'inside':>6s} {'max':>5s} {'u_max/bound':>11s}", flush=True)
         for (name, settings, _, _, end, bound), case in zip(chosen, cases):
             r = scene_row(case, records[case.name])
             r.update(scene=name, settings=settings, end_time=end, speed_bound=bound,
                      u_over_bound=r["u_max"] / bound, median_over_bound=r["u_median_end"] / bound)
             rows.append(r)
             print(f"{name:13s} {r['outcome']:22s} {r['t_end']:6.2f} {r['steps']:7d} "
-                  f"{r['wall_s']:7.1f} {r['max_density_dev_pct']:9.2f} {r['crossed_walls']:7d} "
+                  f"{r['wall_s']:7.1f} {r['max_density_dev_pct']:9.2f} {r['crossed_walls']:6d} {r['max_inside_solids']:5d} "
                   f"{r['u_over_bound']:11.2f}", flush=True)
             if r["message"]:
                 print("    " + r["message"].splitlines()[0], flush=True)
@@ -240,7 +251,7 @@ def main(argv=None):
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     cols = ["scene", "settings", "outcome", "end_time", "t_end", "steps", "wall_s", "particles",
-            "max_density_dev_pct", "crossed_walls", "u_max", "speed_bound", "u_over_bound",
+            "max_density_dev_pct", "crossed_walls", "max_inside_solids", "first_inside_t", "u_max", "speed_bound", "u_over_bound",
             "u_median_end", "median_over_bound", "mass_error", "message"]
     with open(out / "stress.csv", "w", newline="") as f:
         w = csv.writer(f)
@@ -254,13 +265,17 @@ def main(argv=None):
              "dam break and the paddle flume, sqrt(g H) for still water. u_max is the largest "
              "fluid speed over the run (sampled every 50 steps); the median is over the fluid at "
              "the end. Physics: the default (the paper's terms and the MLS density filter "
-             "every 30 steps) unless the settings say otherwise.", "",
-             "| scene | settings | outcome | t reached / end | steps | max density dev % | fluid inside walls | u_max / bound | median u at the end / bound | mass error |",
+             "every 30 steps) unless the settings say otherwise"
+             + (f", with {' '.join('--set ' + e for e in args.extra)} on every scene" if args.extra else "")
+             + ". Fluid inside solids: fluid particles more than dx behind a wall's face "
+             "(sphwave_cli/setup/solids.py) at the end, and the most at any output time "
+             "(sampled every snapshot interval by the run).", "",
+             "| scene | settings | outcome | t reached / end | steps | max density dev % | fluid inside solids: end / max | u_max / bound | median u at the end / bound | mass error |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['scene']} | {r['settings']} | {r['outcome']} | {r['t_end']:.2f} / "
                      f"{r['end_time']:g} | {r['steps']} | {r['max_density_dev_pct']:.2f} | "
-                     f"{r['crossed_walls']} | {r['u_over_bound']:.2f} | {r['median_over_bound']:.3f} | "
+                     f"{r['crossed_walls']} / {r['max_inside_solids']} | {r['u_over_bound']:.2f} | {r['median_over_bound']:.3f} | "
                      f"{r['mass_error']:.1e} |")
     notes = [r for r in rows if r["message"]]
     if notes:

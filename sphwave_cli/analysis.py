@@ -89,32 +89,12 @@ def mechanical_energy(sim, g=9.81, y_ref=0.0):
 
 
 def fluid_inside_walls(sim) -> int:
-    """Fluid particles that crossed a wall: outside the tank's interior on a side that has a
-    wall, or on the solid side of a wall polyline within its layers (the solid side of an open
-    polyline is only defined near it)."""
-    from sphwave_cli.setup.geometry import signed_distance
+    """Fluid particles inside solids in a state with ``case``, ``x``, ``y``, ``kind`` (a
+    ``Simulation``, ``sweep.results.final_state``): more than dx behind a wall's face
+    (``sphwave_cli.setup.solids``, where the definition and its tolerance are explained)."""
+    from sphwave_cli.setup.solids import fluid_inside_solids
 
-    fluid = sim.kind == 0
-    x, y = sim.x[fluid], sim.y[fluid]
-    bad = np.zeros(len(x), bool)
-    geo = sim.case.geometry
-    tank = geo.tank
-    if tank is not None:
-        walls = set(tank.walls)
-        if "left" in walls:
-            bad |= x < tank.x0
-        if "right" in walls:
-            bad |= x > tank.x0 + tank.width
-        if "bottom" in walls:
-            bad |= y < tank.y0
-        if "top" in walls:
-            bad |= y > tank.y0 + tank.height
-    dx = sim.case.particles.dx
-    for w in geo.walls:
-        d = signed_distance(np.column_stack([x, y]), np.asarray(w.points, float), w.solid,
-                            open_ends=True)
-        bad |= (d < 0.0) & (d > -(w.layers + 1) * dx)
-    return int(bad.sum())
+    return fluid_inside_solids(sim.case, sim.x, sim.y, sim.kind)
 
 
 def surface_profile(x, y, kind, edges):

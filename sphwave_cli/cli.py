@@ -163,8 +163,20 @@ def run(case_file, out_dir, end_time, overrides, resume_dir, quiet, threads, max
                    f"steps, {format_duration(summary['wall_time_s'])} wall, {rate / 1e6:.2f} M "
                    f"particle-steps/s; max density deviation "
                    f"{summary['max_density_deviation_pct']:.2f} %; results in {out_dir}", err=True)
+    _warn_inside_solids(summary, out_dir)
     if status == "interrupted":
         sys.exit(stopper.exit_code)
+
+
+def _warn_inside_solids(summary: dict, out_dir: Path) -> None:
+    """One warning line when fluid went through a wall (``summary.json``'s guard counts)."""
+    end, most = summary.get("fluid_inside_solids"), summary.get("max_fluid_inside_solids")
+    if end or most:
+        click.echo(f"sphwave: warning: {end} fluid particle(s) inside solids at the end, at most "
+                   f"{most} at the output times, first at t = "
+                   f"{summary.get('fluid_inside_solids_first_t'):.4g} s (more than dx behind a "
+                   f"wall's face: fluid went through a wall; fluid_inside_solids in "
+                   f"{out_dir / 'summary.json'})", err=True)
 
 
 def _claim_output(out_dir: Path, overwrite: bool):

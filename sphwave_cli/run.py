@@ -21,7 +21,7 @@ from sphwave_cli.errors import CaseError, OutputError
 from sphwave_cli.output.checkpoint import CheckpointWriter
 from sphwave_cli.output.files import write_atomic
 from sphwave_cli.output.gauges import GaugeWriter, build_gauges
-from sphwave_cli.output.summary import FluidSpeedMonitor, SummaryWriter
+from sphwave_cli.output.summary import FluidSpeedMonitor, SolidsMonitor, SummaryWriter
 from sphwave_cli.output.vtu import SnapshotWriter
 from sphwave_cli.particles import Kind
 from sphwave_cli.setup.geometry import Scene, build_scene
@@ -225,7 +225,8 @@ def _run(sim, case, out_dir, case_dir, progress, max_steps, threads, snapshots, 
          rows=None, previous=None):
     write_prediction(case, case_dir, out_dir)
     speed = FluidSpeedMonitor(previous=(previous or {}).get("max_fluid_speed"))
-    writers = [speed]  # first: the summary written after the same step includes its sample
+    solids = SolidsMonitor(case.output.snapshot_interval, previous=previous)
+    writers = [speed, solids]  # first: the summary written after the same step has their samples
     gauges = build_gauges(case, sim.scene)
     gauge_writer = GaugeWriter(out_dir, gauges, case.output.gauge_interval, rows=rows) if gauges else None
     if gauge_writer:
@@ -236,7 +237,7 @@ def _run(sim, case, out_dir, case_dir, progress, max_steps, threads, snapshots, 
                                      case.output.compression, case.output.float32, entries=entries)
         writers.append(snap_writer)
     writers.append(SummaryWriter(out_dir / "summary.json", case, previous=previous, speed=speed,
-                                 extra={"threads": threads, "version": __version__}))
+                                 solids=solids, extra={"threads": threads, "version": __version__}))
     interval = case.output.checkpoint_interval or case.output.snapshot_interval
     writers.append(CheckpointWriter(out_dir, interval, snap_writer, gauge_writer, case_dir))
     if progress is not None:

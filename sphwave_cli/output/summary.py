@@ -32,13 +32,56 @@ class FluidSpeedMonitor:
         pass
 
 
+class SolidsMonitor:
+    """Fluid particles inside solids (``setup.solids``: more than dx behind a wall's face),
+    counted at the start, every ``interval`` of simulated time (the snapshot interval) and at
+    the end, for the summary's ``fluid_inside_solids`` (the end), ``max_fluid_inside_solids``
+    (the largest sample) and ``fluid_inside_solids_first_t`` (the first sample that found
+    any). A few vectorised passes over the fluid each time; a resumed run goes on from the
+    earlier summary's values."""
+
+    def __init__(self, interval, previous=None):
+        previous = previous or {}
+        self.interval = interval
+        self.value = None
+        self.max = int(previous.get("max_fluid_inside_solids") or 0)
+        self.first_t = previous.get("fluid_inside_solids_first_t")
+
+    def start(self, sim):
+        from sphwave_cli.setup.solids import Solids
+
+        self.solids = Solids(sim.case, sim.x, sim.y, sim.kind)
+        self._next = sim.t
+        self.write(sim)
+
+    def due(self, t):
+        return t >= self._next - 1e-12
+
+    def write(self, sim):
+        self.value = self.solids.count(sim.x, sim.y, sim.kind)
+        self.max = max(self.max, self.value)
+        if self.value and self.first_t is None:
+            self.first_t = float(sim.t)
+        while self._next <= sim.t + 1e-12:
+            self._next += self.interval
+
+    def finish(self, sim, status, message):
+        self.write(sim)
+
+    def summary(self) -> dict:
+        return {"fluid_inside_solids": self.value, "max_fluid_inside_solids": self.max,
+                "fluid_inside_solids_first_t": self.first_t}
+
+
 class SummaryWriter:
     """Writes the summary at the start (status 'running'), with every snapshot, and at the end
     ('finished', 'interrupted', 'failed' or 'max_steps', with the failure message)."""
 
-    def __init__(self, path, case, extra=None, interval_seconds=30.0, previous=None, speed=None):
+    def __init__(self, path, case, extra=None, interval_seconds=30.0, previous=None, speed=None,
+                 solids=None):
         self.path = path
         self.speed = speed  # a FluidSpeedMonitor, or None
+        self.solids = solids  # a SolidsMonitor, or None
         self.case = case
         self.extra = extra or {}
         self.interval = interval_seconds
@@ -82,6 +125,7 @@ class SummaryWriter:
             "dt_limited_by": dict(s.dt_limits),
             "max_density_deviation_pct": 100.0 * s.max_density_deviation,
             "max_fluid_speed": self.speed.value if self.speed is not None else None,
+            **(self.solids.summary() if self.solids is not None else {}),
             **self.extra,
         }
         write_atomic(self.path, json.dumps(doc, indent=2) + "\n")

@@ -76,10 +76,12 @@ solid = "left"
     sim = Simulation(load_case(path), build_scene(load_case(path)))
     assert fluid_inside_walls(sim) == 0
     fluid = np.nonzero(sim.kind == 0)[0]
-    sim.x[fluid[0]], sim.y[fluid[0]] = -0.01, 0.5      # through the left wall
-    sim.x[fluid[1]], sim.y[fluid[1]] = 1.0, -0.01      # through the floor
-    sim.x[fluid[2]], sim.y[fluid[2]] = 1.52, 0.8       # inside the baffle's layers
-    sim.x[fluid[3]], sim.y[fluid[3]] = 1.52, 0.2       # under the baffle's tip: not inside
+    # inside = more than dx (0.025 m) behind a face (sphwave_cli.setup.solids)
+    sim.x[fluid[0]], sim.y[fluid[0]] = -0.03, 0.5      # through the left wall
+    sim.x[fluid[1]], sim.y[fluid[1]] = 1.0, -0.03      # through the floor
+    sim.x[fluid[2]], sim.y[fluid[2]] = 1.54, 0.8       # inside the baffle's layers
+    sim.x[fluid[3]], sim.y[fluid[3]] = 1.54, 0.2       # under the baffle's tip: not inside
+    sim.x[fluid[4]], sim.y[fluid[4]] = -0.01, 0.6      # squeezed against the wall: not inside
     assert fluid_inside_walls(sim) == 3
 
 

@@ -1,0 +1,180 @@
+r"""Where the solids are, for a guard count: fluid particles that went through a wall.
+
+A wall is drawn by its face (the tank's inner faces, a polyline's points, the paddle's wet
+face); its first layer of particles sits dx/2 behind the face, the next ones dx apart
+(``geometry.py``). A fluid particle is **inside a solid** when its centre lies **more than dx
+behind the face**, i.e. more than dx/2 behind the centres of the innermost layer, halfway or
+further to the second layer::
+
+      fluid        face   layer 0   layer 1
+        o            |       #    :    #
+                     |<-dx/2->    :                 inside: beyond the dotted line
+                     |<----- dx ->:                 (more than dx behind the face)
+
+Why this tolerance: at an impact a fluid particle is squeezed against the first layer and may
+slip between two of its particles onto their line; it is then still in front of layer 1, whose
+pressure (adami) or repulsion (Eq. 14) pushes it back out, and it often comes back. Once past
+the midline to layer 1 it is nearer that layer's line than the first one's: it sits in the
+wall's own lattice, the wall's forces push it on both sides alike, and it stays (or goes on
+through). The margin also keeps a jittered start (0.2 dx, the stress suite's ``jitter``) and
+rounding at a face from counting. The count is 0 for every set-up the builder makes.
+
+What counts as solid:
+
+* tank walls: the half-plane behind each face the tank has (the side walls up to their top,
+  the floor over the length of its layers, the lid over the tank);
+* the paddle: behind its wet face at its current position, below its top;
+* a polyline whose two ends lie on the tank's faces (a beach, an obstacle standing on the
+  floor): the whole region it closes off with the tank's faces on its solid side (under the
+  beach, inside the obstacle); a closed polyline (last point = first): its inside;
+* any other polyline (a baffle, open at one end at least): fluid may lie on its far side, so
+  only the band between its layers counts: more than dx behind its face and more than dx in
+  front of its back face (layers dx behind the face). A baffle of one or two layers has no
+  such band: a particle in it cannot be told from one that came round the tip.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from sphwave_cli.particles import Kind
+from sphwave_cli.setup.geometry import signed_distance
+
+# How far behind a wall's face (in dx) a fluid particle's centre must be to count as inside.
+INSIDE_DEPTH = 1.0
+
+
+def _point_in_polygon(x, y, poly):
+    """Even-odd ray casting: True where (x, y) is inside the closed polygon ``poly`` (k x 2)."""
+    inside = np.zeros(len(x), bool)
+    px, py = poly[:, 0], poly[:, 1]
+    qx, qy = np.roll(px, -1), np.roll(py, -1)
+    for ax, ay, bx, by in zip(px, py, qx, qy):
+        if ay == by:
+            continue
+        crosses = (ay > y) != (by > y)
+        x_cut = ax + (y - ay) * (bx - ax) / (by - ay)
+        inside ^= crosses & (x < x_cut)
+    return inside
+
+
+def _signed_area(poly):
+    px, py = poly[:, 0], poly[:, 1]
+    return 0.5 * float(np.sum(px * np.roll(py, -1) - np.roll(px, -1) * py))
+
+
+class Solids:
+    """The solid regions of a case, built once; ``inside`` tests fluid particles against them.
+
+    Parameters
+    ----------
+    case : Case
+    x, y, kind : the initial particles (the floor's extent is read from its wall particles)
+    """
+
+    def __init__(self, case, x, y, kind):
+        self.dx = dx = case.particles.dx
+        self.depth = INSIDE_DEPTH * dx
+        self.tank = tank = case.geometry.tank
+        self.floor = None
+        if tank is not None:
+            self.rect = (tank.x0, tank.y0, tank.x0 + tank.width, tank.y0 + tank.height)
+            walls = set(tank.walls)
+            self.sides = walls
+            below = (kind == Kind.WALL) & (y < tank.y0)
+            if "bottom" in walls and below.any():
+                self.floor = (float(x[below].min()) - 0.5 * dx, float(x[below].max()) + 0.5 * dx)
+            n = tank.layers * dx
+            self.lid = (tank.x0 - n, tank.x0 + tank.width + n)
+        self.closed = []  # polygons of closed-off solid regions, with their polyline
+        self.bands = []  # (points, solid, layers) of open polylines
+        for w in case.geometry.walls:
+            pts = np.asarray(w.points, float)
+            poly = self._closed_polygon(pts, w.solid)
+            if poly is not None:
+                self.closed.append((poly, pts, w.solid))
+            else:
+                self.bands.append((pts, w.solid, w.layers))
+        self.paddle = case.wavemaker is not None
+
+    def _closed_polygon(self, pts, solid):
+        """The polygon a polyline closes off on its solid side: itself if closed, or with the
+        path along the tank's faces from its last point back to its first when both lie on
+        a face (within dx); None otherwise."""
+        if len(pts) >= 3 and np.allclose(pts[0], pts[-1]):
+            return pts[:-1]
+        if self.tank is None:
+            return None
+        s_end, s_start = self._perimeter(pts[-1]), self._perimeter(pts[0])
+        if s_end is None or s_start is None:
+            return None
+        x0, y0, x1, y1 = self.rect
+        w, h = x1 - x0, y1 - y0
+        perim = 2.0 * (w + h)
+        corners = [(0.0, (x0, y0)), (w, (x1, y0)), (w + h, (x1, y1)), (2 * w + h, (x0, y1))]
+        want_negative = solid == "right"  # solid on the right of travel: a clockwise polygon
+        for direction in (1.0, -1.0):
+            span = (direction * (s_start - s_end)) % perim
+            ahead = sorted(((direction * (s_c - s_end)) % perim, c) for s_c, c in corners)
+            along = [c for gone, c in ahead if 0.0 < gone < span]
+            poly = np.vstack([pts] + [np.array(c, float)[None, :] for c in along])
+            if (_signed_area(poly) < 0.0) == want_negative:
+                return poly
+        return None
+
+    def _perimeter(self, p):
+        """Arc length along the tank's faces (counter-clockwise from its bottom-left corner) of
+        the face point nearest ``p``; None if ``p`` is more than dx from every face."""
+        x0, y0, x1, y1 = self.rect
+        w, h = x1 - x0, y1 - y0
+        px, py = float(p[0]), float(p[1])
+        cx, cy = min(max(px, x0), x1), min(max(py, y0), y1)
+        faces = [(abs(py - y0), cx - x0), (abs(px - x1), w + cy - y0),
+                 (abs(py - y1), w + h + x1 - cx), (abs(px - x0), 2 * w + h + y1 - cy)]
+        dist, s = min(faces)
+        return s if dist <= self.dx + 1e-12 else None
+
+    def inside(self, x, y, kind) -> np.ndarray:
+        """Mask over all particles: True for fluid particles inside a solid."""
+        fluid = kind == Kind.FLUID
+        xs, ys = x[fluid], y[fluid]
+        bad = np.zeros(len(xs), bool)
+        d = self.depth
+        if self.tank is not None:
+            x0, y0, x1, y1 = self.rect
+            if "left" in self.sides:
+                bad |= (xs < x0 - d) & (ys < y1)
+            if "right" in self.sides:
+                bad |= (xs > x1 + d) & (ys < y1)
+            if self.floor is not None:
+                bad |= (ys < y0 - d) & (xs >= self.floor[0]) & (xs <= self.floor[1])
+            if "top" in self.sides:
+                bad |= (ys > y1 + d) & (xs >= self.lid[0]) & (xs <= self.lid[1])
+        if self.paddle:
+            pad = kind == Kind.PADDLE
+            if pad.any():
+                face = float(x[pad].max()) + 0.5 * self.dx
+                top = float(y[pad].max()) + 0.5 * self.dx
+                bad |= (xs < face - d) & (ys < top)
+        xy = np.column_stack([xs, ys])
+        for poly, pts, solid in self.closed:
+            near = np.abs(signed_distance(xy, pts, solid)) <= d
+            bad |= _point_in_polygon(xs, ys, poly) & ~near
+        for pts, solid, layers in self.bands:
+            sd = signed_distance(xy, pts, solid, open_ends=True)
+            bad |= (sd < -d) & (sd > -(layers * self.dx - d))
+        out = np.zeros(len(x), bool)
+        out[np.flatnonzero(fluid)[bad]] = True
+        return out
+
+    def count(self, x, y, kind) -> int:
+        """How many fluid particles are inside a solid."""
+        return int(self.inside(x, y, kind).sum())
+
+
+def fluid_inside_solids(case, x, y, kind, initial=None) -> int:
+    """How many fluid particles of the state (x, y, kind) are inside a solid of ``case``;
+    ``initial`` = (x, y, kind) of the set-up for the floor's extent (default: the same state,
+    whose wall particles do not move)."""
+    x0, y0, k0 = initial if initial is not None else (x, y, kind)
+    return Solids(case, np.asarray(x0), np.asarray(y0), np.asarray(k0)).count(
+        np.asarray(x), np.asarray(y), np.asarray(kind))
