@@ -316,6 +316,8 @@ def _check_consistency(case: Case, errors: list[str], source: str = "<case>") ->
     if case.standing_wave is not None:
         _check_standing_wave(case, errors)
     if not errors:
+        _check_absorber_placement(case, errors, source)
+    if not errors:
         _check_absorbers(case, errors)
     _check_name(case.name, errors)
     _check_model(case, errors)
@@ -587,6 +589,73 @@ def _check_absorbers(case: Case, errors: list[str]) -> None:
         elif not (start <= x0 and x0 + length <= end + 1e-9 * max(abs(end), 1.0)):
             errors.append(f"damping.x0: the zone [{x0:.4g}, {x0 + length:.4g}] m must lie "
                           f"inside the flume [{start:g}, {end:g}] m")
+
+
+def _check_absorber_placement(case: Case, errors: list[str], source: str = "<case>") -> None:
+    """Where the flume's absorbers sit (issue 19): an absorption probe given by ``probe_x``
+    must stand in the still water (over a fluid block, with at least dx of water above the bed
+    or beach under it), and the damping zone must start in front of the paddle's travel (over
+    the paddle it would damp the waves the paddle makes, and the paddle's own correction)."""
+    from sphwave_cli.case.derived import still_water_level
+
+    wm = case.wavemaker
+    if wm is None:
+        return
+    dx, level = case.particles.dx, still_water_level(case)
+    ab = case.absorption
+    if ab is not None and ab.probe_x is not None:
+        x = wm.x0 + ab.probe_x
+        if x < flume_extent(case)[1]:  # beyond the far end: _check_absorbers says so
+            bed, wall = _bed_under(case, x)
+            if not any(b.x0 <= x <= b.x0 + b.width for b in case.geometry.blocks):
+                errors.append(f"absorption.probe_x: the probe at {ab.probe_x:g} m ahead of the "
+                              f"paddle (x = {x:g} m) is outside the fluid: no block of "
+                              "geometry.blocks spans it; give a smaller probe_x")
+            elif bed > level - dx:
+                errors.append(f"absorption.probe_x: the probe at {ab.probe_x:g} m ahead of the "
+                              f"paddle (x = {x:g} m) is outside the fluid: geometry.walls[{wall}] "
+                              f"is at y = {bed:.4g} m there, above the still water (y = "
+                              f"{level:g} m, less than dx of water); give a smaller probe_x")
+    extent = damping_extent(case) if case.damping is not None else None
+    start, end = flume_extent(case)
+    if extent is not None and extent[1] <= end - start:  # longer: _check_absorbers says so
+        x0, length = extent
+        g = math.hypot(*case.fluid.gravity)
+        depth = wm.depth if wm.depth is not None else still_water_depth(case)
+        try:
+            import numpy as np
+
+            with np.errstate(all="ignore"):
+                amplitude = _signal_amplitude(case, depth, g, [], source) or 0.0
+        except (ValueError, OverflowError, ZeroDivisionError, OSError):
+            amplitude = 0.0  # a bad signal is reported by _check_wavemaker
+        front = wm.x0 + amplitude
+        if x0 < front:
+            key = "damping.x0" if case.damping.x0 is not None else "damping.length"
+            errors.append(f"{key}: the damping zone [{x0:.4g}, {x0 + length:.4g}] m reaches over "
+                          f"the paddle, whose face travels over [{wm.x0 - amplitude:.4g}, "
+                          f"{front:.4g}] m: it would damp the waves the paddle makes; start the "
+                          f"zone beyond x = {front:.4g} m"
+                          + ("" if case.damping.x0 is not None else
+                             " (it ends at the far end by default: give a shorter length)"))
+
+
+def _bed_under(case: Case, x: float) -> tuple[float, int | None]:
+    """The highest solid surface under x: the bed, or a wall polyline with its solid below
+    (y, index of the polyline or None)."""
+    from sphwave_cli.case.derived import bed_level
+
+    best, which = bed_level(case), None
+    for i, w in enumerate(case.geometry.walls):
+        for (ax, ay), (bx, by) in zip(w.points[:-1], w.points[1:]):
+            if ax == bx or not min(ax, bx) <= x <= max(ax, bx):
+                continue
+            if (w.solid == "right") != (bx > ax):  # solid above this segment
+                continue
+            y = ay + (by - ay) * (x - ax) / (bx - ax)
+            if y > best:
+                best, which = y, i
+    return best, which
 
 
 def _paddle_amplitude(case: Case, errors: list[str], source: str) -> float:

@@ -182,11 +182,28 @@ def _one_line(res, path, expect):
     (["damping.length=12.0"], "damping.length: the zone (12 m) is longer than the flume (11.5 m"),
     (["damping.length=2.0", "damping.x0=10.5"], "damping.x0: the zone [10.5, 12.5] m must lie inside"),
     (["absorption.probe_x=20.0"], "absorption.probe_x: the probe at 20 m ahead of the paddle"),
+    # issue 19: the probe over the dry part of the beach (waterline x = 11 m), and a damping
+    # zone over the paddle's travel (its face moves over [-0.05, 0.05] m)
+    (["absorption.probe_x=11.2"], "absorption.probe_x: the probe at 11.2 m ahead of the paddle "
+     "(x = 11.2 m) is outside the fluid: geometry.walls[0] is at y = 0.52 m there"),
+    (["damping.x0=0.0", "damping.length=2.0"], "damping.x0: the damping zone [0, 2] m reaches "
+     "over the paddle, whose face travels over [-0.05, 0.05] m"),
+    (["damping.length=11.48"], "damping.length: the damping zone [0.02, 11.5] m reaches over "
+     "the paddle"),
 ])
 def test_bad_flume_input_is_one_line_and_exit_2(tmp_path, sets, expect):
     args = [a for s in sets for a in ("--set", s)]
     res = run_cli("check", REGULAR, *args)
     _one_line(res, REGULAR, expect)
+
+
+def test_misplaced_absorbers_stop_a_run_before_it_starts(tmp_path):
+    """The same checks through ``run``: one line, exit 2, no output folder written."""
+    for sets in (["absorption.probe_x=11.2"], ["damping.x0=0.0", "damping.length=2.0"]):
+        args = [a for s in sets for a in ("--set", s)]
+        res = run_cli("run", REGULAR, *args, "--out", tmp_path / "o", "-q")
+        _one_line(res, REGULAR, sets[0].split("=")[0])
+        assert not (tmp_path / "o" / "summary.json").exists()
 
 
 def test_absorption_without_a_wavemaker(tmp_path):
