@@ -72,6 +72,9 @@ VARIANTS = {
                  WENDLAND + ["particles.h_factor=2.0", "boundary.model=adami"]),
     "w2_adami_fourtakas": ("Wendland h = 2 dx, adami no-slip, Fourtakas, symplectic (the wave "
                            "cases' model)", WAVE_MODEL),
+    "w2_adami_fourtakas_repulsive": ("the wave model with the Eq. 14 repulsive force at the "
+                                     "walls (r0 = 0.75 dx, D = 4 g H; issue 19: no fluid "
+                                     "through the walls)", WAVE_MODEL + ["boundary.repulsive=true"]),
     "w2_adami_free_fourtakas": ("the wave model with free-slip walls",
                                 WAVE_MODEL + ["boundary.slip=free_slip"]),
     "w1.7_adami_fourtakas": ("the wave model with h = 1.7 dx",

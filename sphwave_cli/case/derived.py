@@ -30,6 +30,15 @@ def still_water_level(case: Case) -> float:
                for b in case.geometry.blocks)
 
 
+# r0 / dx of the Eq. 14 force at adami walls (boundary.repulsive, on in the wave model): a
+# backstop that acts only on fluid closer than 0.75 dx to a wall particle, a quarter of dx
+# nearer than the fluid's rest distance dx, so still water and waves never feel it. Measured
+# (issue 19, bench/walls.md): at h = 2 dx the adami pressure force alone let a dam-break
+# impact take fluid 0.83 dx behind the wall face (past the first layer); with r0 = 0.75 dx
+# none passed the face, and the standing wave's decay moved by 0.02 point (r0 = dx: 1.7).
+ADAMI_REPULSIVE_R0 = 0.75
+
+
 def still_water_depth(case: Case) -> float:
     """The still-water depth: the highest block surface above the bed (the wavemaker signals'
     default depth, the water column of the default D and of the c advice)."""
@@ -133,12 +142,13 @@ class Derived:
         h_paddle = hp * dx if hp is not None else None
         g = math.hypot(*fl.gravity)
         depth = still_water_depth(case)
-        dynamic = bd.model == "dynamic"
+        dynamic = bd.model == "dynamic" if bd.repulsive is None else bd.repulsive  # Eq. 14 on
         return Derived(
             dx=dx, h=h, h_paddle=h_paddle, h_max=max(h, h_paddle or 0.0), g=g,
             gravity=(float(fl.gravity[0]), float(fl.gravity[1])), bed=bed_level(case),
             still_water_level=still_water_level(case), still_water_depth=depth,
-            r0=(bd.r0 if bd.r0 is not None else dx) if dynamic else None,
+            r0=(bd.r0 if bd.r0 is not None else
+                dx * (1.0 if bd.model == "dynamic" else ADAMI_REPULSIVE_R0)) if dynamic else None,
             # Ritter's dam-break front speed 2 sqrt(g H), squared (Monaghan 1994's D ~ u_max^2)
             D=(bd.D if bd.D is not None else 4.0 * g * depth) if dynamic else None,
             rho0=fl.rho0, c=fl.c, gamma=fl.gamma, tait_b=fl.rho0 * fl.c ** 2 / fl.gamma,

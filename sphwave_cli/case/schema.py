@@ -100,7 +100,13 @@ class Boundary:
     slip: str = spec("no_slip", "adami walls: no_slip (viscous terms see the wall velocity "
                      "mirrored through the wall) or free_slip (no viscous stress from walls)",
                      choices=("no_slip", "free_slip"))
-    r0: Optional[float] = spec(None, "range of the repulsive wall force (Eq. 14); default dx", "m", gt=0.0)
+    repulsive: Optional[bool] = spec(None, "the short-range repulsive wall force of Eq. 14 "
+                                     "(zero beyond r0): default on with dynamic walls, off with "
+                                     "adami walls (on in the wave model, where it stops fluid "
+                                     "going through the walls at impacts)")
+    r0: Optional[float] = spec(None, "range of the repulsive wall force (Eq. 14); default dx "
+                               "with dynamic walls, 0.75 dx with adami walls (a backstop that "
+                               "fluid at its rest distance dx never feels)", "m", gt=0.0)
     D: Optional[float] = spec(None, "strength of the repulsive force (Eq. 14), the square of the "
                               "largest flow speed; default 4 g H (Ritter: u_max = 2 sqrt(g H))",
                               "m^2/s^2", ge=0.0)
@@ -288,7 +294,8 @@ class Damping:
 # the standing-wave study (bench/standing_wave.md: 1.1 % amplitude decay per period at d/25
 # against 17 % for the paper's set-up with delta-SPH): Wendland C2 at h = 2 dx, adami walls
 # with no-slip, Fourtakas density diffusion 0.1, the symplectic integrator (Wendland with
-# delta-SPH is unstable under Verlet).
+# delta-SPH is unstable under Verlet), and the Eq. 14 force as a backstop at the walls, range
+# 0.75 dx (issue 19: without it a dam-break impact took fluid past the walls' first layer).
 MODELS = {
     "paper": {"particles": {"kernel": "cubic", "h_factor": 1.3},
               "boundary": {"model": "dynamic"},
@@ -296,7 +303,7 @@ MODELS = {
                           "density_diffusion_form": "molteni"},
               "time": {"integrator": "verlet"}},
     "wave": {"particles": {"kernel": "wendland", "h_factor": 2.0},
-             "boundary": {"model": "adami", "slip": "no_slip"},
+             "boundary": {"model": "adami", "slip": "no_slip", "repulsive": True},
              "physics": {"density_filter": "none", "density_diffusion": 0.1,
                          "density_diffusion_form": "fourtakas"},
              "time": {"integrator": "symplectic"}},

@@ -36,8 +36,9 @@ class SolidsMonitor:
     """Fluid particles inside solids (``setup.solids``: more than dx behind a wall's face),
     counted at the start, every ``interval`` of simulated time (the snapshot interval) and at
     the end, for the summary's ``fluid_inside_solids`` (the end), ``max_fluid_inside_solids``
-    (the largest sample) and ``fluid_inside_solids_first_t`` (the first sample that found
-    any). A few vectorised passes over the fluid each time; a resumed run goes on from the
+    (the largest sample), ``fluid_inside_solids_first_t`` (the first sample that found
+    any) and ``max_wall_penetration_dx`` (the deepest a fluid particle's centre was behind a
+    face at a sample, in dx: 0.5 is on the first layer's line, 1 counts as inside). A few vectorised passes over the fluid each time; a resumed run goes on from the
     earlier summary's values."""
 
     def __init__(self, interval, previous=None):
@@ -46,6 +47,7 @@ class SolidsMonitor:
         self.value = None
         self.max = int(previous.get("max_fluid_inside_solids") or 0)
         self.first_t = previous.get("fluid_inside_solids_first_t")
+        self.deepest = float(previous.get("max_wall_penetration_dx") or 0.0)
 
     def start(self, sim):
         from sphwave_cli.setup.solids import Solids
@@ -58,8 +60,11 @@ class SolidsMonitor:
         return t >= self._next - 1e-12
 
     def write(self, sim):
-        self.value = self.solids.count(sim.x, sim.y, sim.kind)
+        pen = self.solids.penetration(sim.x, sim.y, sim.kind)
+        self.value = int((pen > self.solids.depth).sum())
         self.max = max(self.max, self.value)
+        if len(pen):
+            self.deepest = max(self.deepest, float(pen.max()) / self.solids.dx)
         if self.value and self.first_t is None:
             self.first_t = float(sim.t)
         while self._next <= sim.t + 1e-12:
@@ -70,7 +75,8 @@ class SolidsMonitor:
 
     def summary(self) -> dict:
         return {"fluid_inside_solids": self.value, "max_fluid_inside_solids": self.max,
-                "fluid_inside_solids_first_t": self.first_t}
+                "fluid_inside_solids_first_t": self.first_t,
+                "max_wall_penetration_dx": self.deepest}
 
 
 class SummaryWriter:

@@ -133,42 +133,57 @@ class Solids:
         dist, s = min(faces)
         return s if dist <= self.dx + 1e-12 else None
 
-    def inside(self, x, y, kind) -> np.ndarray:
-        """Mask over all particles: True for fluid particles inside a solid."""
+    def penetration(self, x, y, kind) -> np.ndarray:
+        """How far (m) each fluid particle's centre lies behind the face of the solid it is
+        in (0 in front of every face), in the order of the fluid particles of ``kind``. For a
+        baffle's band: the distance to the nearer of its two faces."""
         fluid = kind == Kind.FLUID
         xs, ys = x[fluid], y[fluid]
-        bad = np.zeros(len(xs), bool)
-        d = self.depth
+        pen = np.zeros(len(xs))
         if self.tank is not None:
             x0, y0, x1, y1 = self.rect
+            below_top = ys < y1
             if "left" in self.sides:
-                bad |= (xs < x0 - d) & (ys < y1)
+                pen = np.maximum(pen, np.where(below_top, x0 - xs, 0.0))
             if "right" in self.sides:
-                bad |= (xs > x1 + d) & (ys < y1)
+                pen = np.maximum(pen, np.where(below_top, xs - x1, 0.0))
             if self.floor is not None:
-                bad |= (ys < y0 - d) & (xs >= self.floor[0]) & (xs <= self.floor[1])
+                over = (xs >= self.floor[0]) & (xs <= self.floor[1])
+                pen = np.maximum(pen, np.where(over, y0 - ys, 0.0))
             if "top" in self.sides:
-                bad |= (ys > y1 + d) & (xs >= self.lid[0]) & (xs <= self.lid[1])
+                over = (xs >= self.lid[0]) & (xs <= self.lid[1])
+                pen = np.maximum(pen, np.where(over, ys - y1, 0.0))
         if self.paddle:
             pad = kind == Kind.PADDLE
             if pad.any():
                 face = float(x[pad].max()) + 0.5 * self.dx
                 top = float(y[pad].max()) + 0.5 * self.dx
-                bad |= (xs < face - d) & (ys < top)
+                pen = np.maximum(pen, np.where(ys < top, face - xs, 0.0))
         xy = np.column_stack([xs, ys])
         for poly, pts, solid in self.closed:
-            near = np.abs(signed_distance(xy, pts, solid)) <= d
-            bad |= _point_in_polygon(xs, ys, poly) & ~near
+            dist = np.abs(signed_distance(xy, pts, solid))
+            pen = np.maximum(pen, np.where(_point_in_polygon(xs, ys, poly), dist, 0.0))
         for pts, solid, layers in self.bands:
             sd = signed_distance(xy, pts, solid, open_ends=True)
-            bad |= (sd < -d) & (sd > -(layers * self.dx - d))
+            pen = np.maximum(pen, np.where(sd < 0.0, np.minimum(-sd, layers * self.dx + sd), 0.0))
+        return np.maximum(pen, 0.0)
+
+    def inside(self, x, y, kind) -> np.ndarray:
+        """Mask over all particles: True for fluid particles inside a solid (more than
+        ``INSIDE_DEPTH`` dx behind its face)."""
+        fluid = kind == Kind.FLUID
         out = np.zeros(len(x), bool)
-        out[np.flatnonzero(fluid)[bad]] = True
+        out[np.flatnonzero(fluid)[self.penetration(x, y, kind) > self.depth]] = True
         return out
 
     def count(self, x, y, kind) -> int:
         """How many fluid particles are inside a solid."""
         return int(self.inside(x, y, kind).sum())
+
+    def deepest(self, x, y, kind) -> float:
+        """The largest penetration of a fluid particle behind a face, in dx (0 for none)."""
+        pen = self.penetration(x, y, kind)
+        return float(pen.max()) / self.dx if len(pen) else 0.0
 
 
 def fluid_inside_solids(case, x, y, kind, initial=None) -> int:

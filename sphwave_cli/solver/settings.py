@@ -71,7 +71,7 @@ def solver_settings(case: Case, derived: Derived) -> tuple[PairTerms, Stepping]:
         diffusion=diffusion,
         tensile=ph.tensile_correction,
         sps=(derived.sps_cs_dx2, derived.sps_ci_dx2) if ph.sps else None,
-        repulsive=(derived.r0, derived.D) if bd.model == "dynamic" else None,
+        repulsive=(derived.r0, derived.D) if derived.r0 is not None else None,
         wall_model=bd.model,
         no_slip=bd.model == "adami" and bd.slip == "no_slip",
         gravity=derived.gravity)

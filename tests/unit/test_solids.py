@@ -161,7 +161,7 @@ def test_monitor_samples_at_output_times_and_cli_warns(tmp_path, capsys):
     mon = SolidsMonitor(0.25)
     mon.start(sim)
     assert mon.summary() == {"fluid_inside_solids": 0, "max_fluid_inside_solids": 0,
-                             "fluid_inside_solids_first_t": None}
+                             "fluid_inside_solids_first_t": None, "max_wall_penetration_dx": 0.0}
     assert not mon.due(0.2) and mon.due(0.25)
     fluid = np.flatnonzero(kind == Kind.FLUID)
     x[fluid[:3]] = -0.1  # three through the left wall
@@ -171,7 +171,8 @@ def test_monitor_samples_at_output_times_and_cli_warns(tmp_path, capsys):
     sim.t = 0.3
     mon.finish(sim, "finished", None)
     assert mon.summary() == {"fluid_inside_solids": 1, "max_fluid_inside_solids": 3,
-                             "fluid_inside_solids_first_t": 0.25}
+                             "fluid_inside_solids_first_t": 0.25,
+                             "max_wall_penetration_dx": pytest.approx(0.1 / DX)}
     _warn_inside_solids(mon.summary(), tmp_path)
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("sphwave: warning: 1 fluid particle(s) inside "
