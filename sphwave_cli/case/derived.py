@@ -35,7 +35,7 @@ def still_water_level(case: Case) -> float:
 # nearer than the fluid's rest distance dx, so still water and waves never feel it. Measured
 # (issue 19, bench/walls.md): at h = 2 dx the adami pressure force alone let a dam-break
 # impact take fluid 0.83 dx behind the wall face (past the first layer); with r0 = 0.75 dx
-# none passed the face, and the standing wave's decay moved by 0.02 point (r0 = dx: 1.7).
+# none passed the face, and the standing wave's decay moved by 0.04 point (r0 = dx: 1.7).
 ADAMI_REPULSIVE_R0 = 0.75
 
 
