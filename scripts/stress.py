@@ -17,9 +17,9 @@ final state (the checkpoint written when it ended).
 Prints a table and writes ``bench/stress.csv`` and ``bench/stress.md``: scene, settings,
 outcome (finished / stopped by the guard / crashed), steps, max density deviation %, fluid
 particles inside solids (more than dx behind a wall's face, ``sphwave_cli.setup.solids``) at
-the end and the most at the output times (the run's summary), the largest speed against the physical bound of the scene, and
-the mass error. A crash (any exception other than the guard's) is a bug; a guard stop is a
-diagnosis, with its message.
+the end and the most at the output times (the run's summary), the deepest penetration, the
+largest speed against the physical bound of the scene, and the mass error. A crash (any
+exception other than the guard's) is a bug; a guard stop is a diagnosis, with its message.
 """
 from __future__ import annotations
 
@@ -244,7 +244,8 @@ def main(argv=None):
                      u_over_bound=r["u_max"] / bound, median_over_bound=r["u_median_end"] / bound)
             rows.append(r)
             print(f"{name:13s} {r['outcome']:22s} {r['t_end']:6.2f} {r['steps']:7d} "
-                  f"{r['wall_s']:7.1f} {r['max_density_dev_pct']:9.2f} {r['crossed_walls']:6d} {r['max_inside_solids']:5d} "
+                  f"{r['wall_s']:7.1f} {r['max_density_dev_pct']:9.2f} {r['crossed_walls']:6d} "
+                  f"{r['max_inside_solids']:5d} "
                   f"{r['u_over_bound']:11.2f}", flush=True)
             if r["message"]:
                 print("    " + r["message"].splitlines()[0], flush=True)
@@ -252,7 +253,8 @@ def main(argv=None):
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     cols = ["scene", "settings", "outcome", "end_time", "t_end", "steps", "wall_s", "particles",
-            "max_density_dev_pct", "crossed_walls", "max_inside_solids", "first_inside_t", "max_penetration_dx", "u_max", "speed_bound", "u_over_bound",
+            "max_density_dev_pct", "crossed_walls", "max_inside_solids", "first_inside_t",
+            "max_penetration_dx", "u_max", "speed_bound", "u_over_bound",
             "u_median_end", "median_over_bound", "mass_error", "message"]
     with open(out / "stress.csv", "w", newline="") as f:
         w = csv.writer(f)
@@ -267,7 +269,8 @@ def main(argv=None):
              "fluid speed over the run (sampled every 50 steps); the median is over the fluid at "
              "the end. Physics: the default (the paper's terms and the MLS density filter "
              "every 30 steps) unless the settings say otherwise"
-             + (f", with {' '.join('--set ' + e for e in args.extra)} on every scene" if args.extra else "")
+             + (f", with {' '.join('--set ' + e for e in args.extra)} on every scene"
+                if args.extra else "")
              + ". Fluid inside solids: fluid particles more than dx behind a wall's face "
              "(sphwave_cli/setup/solids.py) at the end, and the most at any output time "
              "(sampled every snapshot interval by the run); deepest: the furthest a fluid particle's "

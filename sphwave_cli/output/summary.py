@@ -38,8 +38,9 @@ class SolidsMonitor:
     the end, for the summary's ``fluid_inside_solids`` (the end), ``max_fluid_inside_solids``
     (the largest sample), ``fluid_inside_solids_first_t`` (the first sample that found
     any) and ``max_wall_penetration_dx`` (the deepest a fluid particle's centre was behind a
-    face at a sample, in dx: 0.5 is on the first layer's line, 1 counts as inside). A few vectorised passes over the fluid each time; a resumed run goes on from the
-    earlier summary's values."""
+    face at a sample, in dx: 0.5 is on the first layer's line, 1 counts as inside). A few
+    vectorised passes over the fluid each time; a resumed run goes on from the earlier
+    summary's values."""
 
     def __init__(self, interval, previous=None):
         previous = previous or {}
