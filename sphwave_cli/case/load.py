@@ -404,9 +404,9 @@ def _check_model(case: Case, errors: list[str]) -> None:
     if bd.repulsive is False or (bd.repulsive is None and bd.model != "dynamic"):
         for key in ("r0", "D"):
             if getattr(bd, key) is not None:
-                errors.append(f"boundary.{key}: the repulsive force of Eq. 14 is off (on "
-                              "by default with boundary.model = 'dynamic', or with "
-                              "boundary.repulsive = true)")
+                errors.append(f"boundary.{key}: the repulsive force of Eq. 14 belongs to "
+                              "boundary.model = 'dynamic' or boundary.repulsive = true; adami "
+                              "walls hold the fluid by pressure alone otherwise")
     if p.kernel == "wendland" and ph.density_diffusion > 0.0 and case.time.integrator == "verlet":
         errors.append("time.integrator: 'verlet' with particles.kernel = 'wendland' and "
                       "physics.density_diffusion > 0 is unstable (the leapfrog amplifies the "

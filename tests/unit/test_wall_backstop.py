@@ -35,5 +35,6 @@ def test_defaults_by_wall_model():
 def test_r0_and_D_need_the_force_on():
     case, _, t = terms(CASES / "dambreak_coarse.toml", ["model=wave", "boundary.r0=0.02"])
     assert t.repulsive[0] == pytest.approx(0.02)
-    with pytest.raises(CaseError, match=r"boundary\.D: the repulsive force of Eq\. 14 is off"):
+    with pytest.raises(CaseError, match=r"boundary\.D: the repulsive force of Eq\. 14 belongs "
+                       r"to boundary\.model = .dynamic. or boundary\.repulsive = true"):
         load_case(CASES / "dambreak_coarse.toml", ["boundary.model=adami", "boundary.D=1.0"])
