@@ -82,6 +82,8 @@ VARIANTS = {
     "w2_adami_fourtakas_lean": ("the wave model without SPS, XSPH and laminar viscosity",
                                 WAVE_MODEL + ["physics.sps=false", "physics.xsph_eps=0",
                                               "physics.laminar_viscosity=false"]),
+    "wave_model": ("the wave model as the wave cases run it (schema.MODELS: PEC, the Eq. 14 "
+                   "backstop, no SPS, XSPH or laminar viscosity)", ["model='wave'"]),
     "wave_pec": ("the wave model with the PEC integrator (one evaluation a step)",
                  WAVE_MODEL + ["time.integrator=pec"]),
     "wave_pec_lean": ("the wave model, PEC, without SPS, XSPH and laminar viscosity",

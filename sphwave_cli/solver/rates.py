@@ -329,16 +329,23 @@ def _stripe_pairs(kernel, particles, grid, pressure, laminar, artificial, tensil
                 dx = xi - x[j]
                 dy = yi - y[j]
                 r2 = dx * dx + dy * dy
-                hij = 0.5 * (h + P.h[j])
-                if r2 >= 4.0 * hij * hij:
+                h_j = P.h[j]
+                if h_j == h:  # the walls share the fluid's h: its kernel factors
+                    hij, inv_hij, nw_ij, nf_ij, cut2_ij, eta2_ij = h, inv_h, nw, nf, cut2, eta2
+                else:  # a paddle with an h of its own (the paper's): the pair's h_ab
+                    hij = 0.5 * (h + h_j)
+                    inv_hij = 1.0 / hij
+                    nw_ij = sigma * inv_hij * inv_hij
+                    nf_ij = nw_ij * inv_hij * inv_hij
+                    cut2_ij = 4.0 * hij * hij
+                    eta2_ij = 0.01 * hij * hij
+                if r2 >= cut2_ij:
                     continue
-                inv_hij = 1.0 / hij
-                nw_ij = sigma * inv_hij * inv_hij
                 q = math.sqrt(r2) * inv_hij
-                f = nw_ij * inv_hij * inv_hij * shape_f(kernel, q)
+                f = nf_ij * shape_f(kernel, q)
                 du = vxi - vx[j]
                 dv = vyi - vy[j]
-                inv_r2_eta2 = 1.0 / (r2 + 0.01 * hij * hij)
+                inv_r2_eta2 = 1.0 / (r2 + eta2_ij)
                 du_v, dv_v = wall_velocity_difference(walls, du, dv, vxi, vyi, j)
                 p = Pair(kernel, i, j, dx, dy, r2, q, f, nw_ij, hij, inv_r2_eta2, du, dv, du_v,
                          dv_v, rhoi, rho[j])

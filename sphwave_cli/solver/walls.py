@@ -81,7 +81,13 @@ def _wall_particle(w, s, kernel, particles, grid, walls, state, drho):
     c = grid.solid_cell[s]
     ca, cb = c // n_b, c % n_b
     b0, b1 = max(cb - reach, 0), min(cb + reach, n_b - 1)
-    xw, yw, hw = x[w], y[w], h[w]
+    xw, yw = x[w], y[w]
+    # every fluid particle has the same h: the pair's kernel factors are this particle's
+    hwf = 0.5 * (h[w] + P.h_fluid)
+    inv_h = 1.0 / hwf
+    cut2 = 4.0 * hwf * hwf
+    norm_w = sigma * inv_h * inv_h
+    norm_f = norm_w * inv_h * inv_h
     sum_w = 0.0
     sum_pw = 0.0
     sum_rx = 0.0
@@ -95,13 +101,11 @@ def _wall_particle(w, s, kernel, particles, grid, walls, state, drho):
             dx = xw - x[f]
             dy = yw - y[f]
             r2 = dx * dx + dy * dy
-            hwf = 0.5 * (hw + h[f])
-            if r2 >= 4.0 * hwf * hwf:
+            if r2 >= cut2:
                 continue
-            inv_h = 1.0 / hwf
             q = math.sqrt(r2) * inv_h
             if extrapolated(walls):
-                wgt = sigma * inv_h * inv_h * shape_w(kernel, q)
+                wgt = norm_w * shape_w(kernel, q)
                 sum_w += wgt
                 sum_pw += state.pressure[f] * wgt
                 rw = rho[f] * wgt
@@ -111,7 +115,7 @@ def _wall_particle(w, s, kernel, particles, grid, walls, state, drho):
                     sum_u += vx[f] * wgt
                     sum_v += vy[f] * wgt
             else:
-                grad = sigma * inv_h * inv_h * inv_h * inv_h * shape_f(kernel, q)
+                grad = norm_f * shape_f(kernel, q)
                 d_rho += P.mass[f] * ((vx[w] - vx[f]) * dx + (vy[w] - vy[f]) * dy) * grad
     if extrapolated(walls):
         ax_w = state.paddle_ax if state.kind[w] == Kind.PADDLE else 0.0

@@ -253,7 +253,7 @@ def _settings(draw, doc):
         ("physics", "sps", [True, False]), ("physics", "laminar_viscosity", [True, False]),
         ("physics", "xsph_eps", [0.0, 0.5]), ("physics", "artificial_alpha", [0.0, 0.1]),
         ("physics", "density_diffusion", [0.0, 0.1]),
-        ("time", "integrator", ["verlet", "symplectic", "euler"]),
+        ("time", "integrator", ["verlet", "symplectic", "pec", "euler"]),
         ("time", "verlet_euler_every", [1, 2, 40]), ("time", "cfl_sound", [1e-6, 0.25, 1.0]),
         ("output", "snapshots", [True, False]), ("output", "float32", [True, False]),
         ("output", "compression", [True, False]), ("output", "snapshot_interval", [1e-9, 0.01]),

@@ -105,3 +105,16 @@ def test_symplectic_agrees_with_verlet():
     fv, fs = v.fields(), s.fields()
     fluid = fv["kind"] == 0
     assert np.abs(fv["x"][fluid] - fs["x"][fluid]).max() < 0.1 * 0.04
+
+
+def test_pec_agrees_with_the_symplectic_scheme():
+    """PEC takes the symplectic half steps with the previous midpoint's rates in the predictor:
+    over the coarse dam break's first 0.1 s (the column falling and spreading) the two put every
+    fluid particle within a tenth of a spacing of each other, as Verlet and the symplectic scheme
+    do (a first-order slip in the predictor would not: its error grows with the 1000 steps)."""
+    s = simulate(CASES / "dambreak_coarse.toml", 0.1, ["time.integrator=symplectic"])
+    p = simulate(CASES / "dambreak_coarse.toml", 0.1, ["time.integrator=pec"])
+    fs, fp = s.fields(), p.fields()
+    fluid = fs["kind"] == 0
+    for key in ("x", "y"):
+        assert np.abs(fs[key][fluid] - fp[key][fluid]).max() < 0.1 * 0.04, key
