@@ -108,6 +108,8 @@ class Simulation:
                 self.walls = AdamiFreeSlip(*backstop)
         self.band_grid = BandGrid(scene.grid_bounds, 2.0 * scene.derived.h_max, n_fluid,
                                   n - n_fluid, reach=CELL_REACH)
+        self.paddle_moves = bool(np.any(self.kind == Kind.PADDLE))
+        self._solid_cells_stale = True  # until the solids' cell list is built for this order
         # the cell list of every particle together: gauges, probes and the density filter
         self.grid = CellGrid(scene.grid_bounds, 2.0 * scene.derived.h_max, n, reach=CELL_REACH)
         self._grid_is_current = False
@@ -240,6 +242,7 @@ class Simulation:
             self.last_rates = (float(state["rate_a_over_h"]), float(state["rate_nu_t"]))
             self.mu_max = float(state["rate_mu_max"])
         self.band_grid.set_axis(bool(state["band_along_x"]))
+        self._solid_cells_stale = True
         self.t, self.step_count = float(state["t"]), int(state["step_count"])
         self.paddle_x, self.signal_speed = float(state["paddle_x"]), float(state["signal_speed"])
         s = self.stats
@@ -277,7 +280,9 @@ class Simulation:
         """All rates at the given state (time t); returns max |a|/h and the largest SPS nu_t."""
         g, timer = self.band_grid, self.timer
         with timer.phase("neighbours"):
-            g.build(x, y)
+            # fixed walls keep their cells from one step to the next; a paddle moves
+            g.build(x, y, solids=self._solid_cells_stale or self.paddle_moves)
+            self._solid_cells_stale = False
         grid = pair_grid(g)
         rho0, b, gamma, gamma_int = self.eos
         with timer.phase("eos"):
@@ -443,6 +448,7 @@ class Simulation:
         (memory locality), the cells numbered along the side the fluid spans most now."""
         self.band_grid.orient(self.x, self.y)
         self.band_grid.build(self.x, self.y)
+        self._solid_cells_stale = True  # the permutation below reorders the solids too
         order = self.band_grid.order()
         for name in self._state_names():
             setattr(self, name, np.ascontiguousarray(getattr(self, name)[order]))

@@ -132,13 +132,17 @@ class BandGrid:
                    >= np.unique(((y[:nf] - ymin) // self.stripe).astype(np.int64)).size)
         self.set_axis(bool(along_x))
 
-    def build(self, x, y):
+    def build(self, x, y, solids=True):
+        """Bin the particles; ``solids=False`` keeps the solids' cell list as it is (walls that
+        cannot have moved since the last build, with this numbering and particle order)."""
         nf = self.n_fluid
         a, b = (x, y) if self.along_x else (y, x)
         if nf:
             self.fluid.build(b[:nf], a[:nf])
         else:
             self.fluid.start[:] = 0
+        if not solids:
+            return
         if self.n_solid:
             self.solid.build(b[nf:], a[nf:])
         else:
