@@ -169,8 +169,8 @@ class Absorber:
             distance = self.probe_x + sim.paddle_x
             px = self.x_rest + distance
             eta_m = surface_height(sim.kernel, sim.x, sim.y, sim.mass, sim.rho, sim.h, sim.kind,
-                                   sim.current_grid(), px, self.scan_top, self.scan_bottom, self.ds,
-                                   sim.pressure) - self.still_level
+                                   sim.current_grid(), px, self.scan_top, self.scan_bottom,
+                                   self.ds, sim.pressure) - self.still_level
             if not math.isfinite(eta_m):
                 self.missed += 1
             eta_t = self.target_elevation(t, distance)

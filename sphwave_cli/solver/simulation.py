@@ -2,8 +2,9 @@
 
 ``Simulation`` knows nothing about files: writers (snapshots, gauges, progress) are handed to
 ``run`` and called on their own schedule. Each step is a handful of numba kernels called from
-Python (cell list, EOS, fused pair loop, SPS stress, integrator with guard); the Python
-per step is a few microseconds against milliseconds of kernel work.
+Python (cell lists, EOS, wall pass, pair loop, SPS stress, integrator with guard); what a step
+costs besides them (argument dispatch, the serial counting sort of the cell lists) is about
+0.2-0.3 ms, against milliseconds of kernel work at the shipped sizes.
 """
 from __future__ import annotations
 
@@ -101,7 +102,8 @@ class Simulation:
         if not self.adami:
             self.walls = dynamic_walls(*terms.repulsive)
         else:  # with the Eq. 14 force as a backstop when the case asks for it
-            backstop = (terms.repulsive[0] ** 2, terms.repulsive[1]) if terms.repulsive else (0.0, 0.0)
+            rep = terms.repulsive
+            backstop = (rep[0] ** 2, rep[1]) if rep is not None else (0.0, 0.0)
             if terms.no_slip:  # the velocity the no-slip viscous terms see (solids' entries)
                 self.walls = AdamiNoSlip(np.zeros(n), np.zeros(n), *backstop)
             else:
@@ -355,8 +357,8 @@ class Simulation:
         # only marginally stable for a diffusion term, which the Euler step every
         # time.verlet_euler_every steps keeps in check for the cubic spline; with the Wendland
         # kernel it does not (still water and the standing wave blew up within 1.6 s), so the
-        # case check refuses Wendland + Verlet + delta-SPH and those runs use the symplectic
-        # scheme. Acting on rho^{n-1} instead (forward Euler of 2 dt for the diffusion alone)
+        # case check refuses Wendland + Verlet + delta-SPH and those runs use PEC or the
+        # symplectic scheme. Acting on rho^{n-1} instead (forward Euler of 2 dt for the diffusion alone)
         # was stable, but cost the coarse regular wave 12 % more height at 2 m.
         a_over_h, nu_t = self._evaluate(self.x, self.y, self.vx, self.vy, self.rho, self.t)
         dt = self._time_step(a_over_h, nu_t, end_time)
