@@ -229,7 +229,11 @@ def test_irregular_case_is_the_papers_set_up():
     wave = load_case(IRREGULAR)
     assert (wave.particles.kernel, wave.particles.h_factor, wave.boundary.model,
             wave.physics.density_diffusion_form, wave.physics.density_diffusion,
-            wave.time.integrator) == ("wendland", 2.0, "adami", "fourtakas", 0.1, "symplectic")
+            wave.time.integrator) == ("wendland", 2.0, "adami", "fourtakas", 0.1, "pec")
+    # what the wave model leaves out, measured (bench/irregular_ingredients.md), and its backstop
+    assert (wave.physics.sps, wave.physics.xsph_eps, wave.physics.laminar_viscosity) == (
+        False, 0.0, False)
+    assert wave.boundary.repulsive is True
     # the largest orbital / breaking speeds (~ celerity sqrt(g (d + H)) < 3 m/s) stay below c/10
     assert math.sqrt(9.81 * (scene.derived.still_water_depth + 0.3)) < case.fluid.c / 10
     assert max_speed(signal, case.end_time) < 0.5
