@@ -29,6 +29,11 @@ def fluid_first(kind):
     return order, inverse
 
 
+def _sorted(order, *arrays):
+    """The arrays as contiguous float64 in the fluid-first order."""
+    return [np.ascontiguousarray(np.asarray(a, float)[order]) for a in arrays]
+
+
 def band_grid(x, y, kind, h, reach, along_x=None):
     """A BandGrid over the (fluid-first) cloud, padded by 3 h, built."""
     n_fluid = int(np.count_nonzero(kind == 0))
@@ -52,9 +57,9 @@ def pair_rates(kernel, x, y, vx, vy, rho, kind, pterm, h, mass, *, nu=None, art=
     order, inverse = fluid_first(kind)
 
     def sorted_(a):
-        return np.ascontiguousarray(np.asarray(a, float)[order])
+        return _sorted(order, a)[0]
 
-    x, y, vx, vy, rho, pterm, h, mass = map(sorted_, (x, y, vx, vy, rho, pterm, h, mass))
+    x, y, vx, vy, rho, pterm, h, mass = _sorted(order, x, y, vx, vy, rho, pterm, h, mass)
     kind = kind[order]
     n = x.size
     fluid_h = h[kind == 0]
@@ -97,11 +102,7 @@ def extrapolated_walls(kernel, x, y, vx, vy, rho, kind, pressure, h, mass, *, gr
     in the cloud's order; fluid entries as given."""
     kind = np.asarray(kind, np.int64)
     order, inverse = fluid_first(kind)
-
-    def sorted_(a):
-        return np.ascontiguousarray(np.asarray(a, float)[order])
-
-    x, y, vx, vy, rho, pressure, h, mass = map(sorted_, (x, y, vx, vy, rho, pressure, h, mass))
+    x, y, vx, vy, rho, pressure, h, mass = _sorted(order, x, y, vx, vy, rho, pressure, h, mass)
     kind = kind[order]
     n = x.size
     grid = band_grid(x, y, kind, h, reach)
