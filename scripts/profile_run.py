@@ -71,11 +71,21 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, default=60000)
     ap.add_argument("--window", type=int, default=3000)
     ap.add_argument("--out", type=Path, default=None)
+    ap.add_argument("--save-state", type=Path, default=None, metavar="DIR",
+                    help="write the state at the end of every window as DIR/state_<step>.npz "
+                         "(to time a lever on the late run without running to it)")
+    ap.add_argument("--load-state", type=Path, default=None, metavar="NPZ",
+                    help="start from a state written by --save-state")
     args = ap.parse_args(argv)
     numba.set_num_threads(args.threads)
     case_path = Path(args.case)
     case = load_case(case_path, args.overrides)
     sim = Simulation.from_case(case, build_scene(case, case_path.parent))
+    if args.load_state is not None:
+        with np.load(args.load_state) as state:
+            sim.load_state(dict(state))
+    if args.save_state is not None:
+        args.save_state.mkdir(parents=True, exist_ok=True)
     for _ in range(20):  # compile and warm up
         sim.step()
     rows = []
@@ -98,6 +108,8 @@ def main(argv=None):
                "other_ms_per_step": 1000 * (wall - sum(timer.seconds.values())) / n}
         row.update({k: v for k, v in state_metrics(sim).items() if v is not None})
         rows.append(row)
+        if args.save_state is not None:
+            np.savez(args.save_state / f"state_{sim.stats.steps}.npz", **sim.state_dict())
         phases = " ".join(f"{k} {v:.2f}" for k, v in row["phase_ms_per_step"].items())
         print(f"step {row['steps']:6d} t {row['t']:6.2f} {row['particle_steps_per_s'] / 1e6:5.2f} M/s "
               f"eff {row['candidate_efficiency']:.2f} pairs/fluid {row['pairs_per_fluid']:.1f} "

@@ -266,6 +266,7 @@ def _stripe_pairs(kernel, particles, grid, pressure, laminar, artificial, tensil
     nf = nw * inv_h * inv_h
     cut2 = (kernel.support * h) ** 2
     eta2 = 0.01 * h * h
+    near = np.empty(256, np.int64)  # a particle's candidates within the support (grows)
     for k in range(k_first, k_last):
         i = f_index[k]
         xi, yi, vxi, vyi, rhoi, mi, voli = x[i], y[i], vx[i], vy[i], rho[i], mass[i], vol[i]
@@ -283,8 +284,19 @@ def _stripe_pairs(kernel, particles, grid, pressure, laminar, artificial, tensil
         ca, cb = c // n_b, c % n_b
         a_lo, a_hi = cell_range(ca, n_a, reach)
         b_lo, b_hi = cell_range(cb, n_b, reach)
-        for oa in range(ca, a_hi):  # half the stencil: each fluid pair once
-            if oa == ca:  # the rest of its own cell and the cells after it
+        # Half the stencil (each fluid pair once): the rest of its own cell and the cells after
+        # it, then the band-rows after it. The candidates within the support are first listed,
+        # without a branch, then summed: in a disordered flow, whether a candidate is inside is
+        # a coin toss, and a branch on it costs a misprediction every few candidates (the late
+        # run of the irregular case: bench/speed_pair_layouts.md). Same pairs, same order.
+        need = f_start[ca * n_b + b_hi] - k - 1
+        for oa in range(ca + 1, a_hi):
+            need += f_start[oa * n_b + b_hi] - f_start[oa * n_b + b_lo]
+        if need > near.shape[0]:
+            near = np.empty(2 * need, np.int64)
+        m = 0
+        for oa in range(ca, a_hi):
+            if oa == ca:
                 lo, hi = k + 1, f_start[ca * n_b + b_hi]
             else:
                 lo, hi = f_start[oa * n_b + b_lo], f_start[oa * n_b + b_hi]
@@ -292,88 +304,104 @@ def _stripe_pairs(kernel, particles, grid, pressure, laminar, artificial, tensil
                 j = f_index[kk]
                 dx = xi - x[j]
                 dy = yi - y[j]
-                r2 = dx * dx + dy * dy
-                if r2 >= cut2:
-                    continue
-                q = math.sqrt(r2) * inv_h
-                f = nf * shape_f(kernel, q)
-                du = vxi - vx[j]
-                dv = vyi - vy[j]
-                inv_r2_eta2 = 1.0 / (r2 + eta2)
-                p = Pair(kernel, i, j, dx, dy, r2, q, f, nw, h, inv_r2_eta2, du, dv, du, dv,
-                         rhoi, rho[j])
-                mj, volj = mass[j], vol[j]
-                u_dot_x = du * dx + dv * dy
-                # Eq. 3: u_ab . grad_a W_ab is the same seen from either particle
-                cont = u_dot_x * f
-                psi = pair_diffusion(diffusion, rhoi, rho[j], dx, dy) * (-f * r2) * inv_r2_eta2
-                d_rho += mj * cont + volj * psi
-                drho[j] += mi * cont - voli * psi
-                f_x, f_y = _force(pressure, laminar, artificial, tensile, sps, p)
-                a_x += mj * f_x
-                a_y += mj * f_y
-                ax[j] -= mi * f_x
-                ay[j] -= mi * f_y
-                # mu is symmetric and every pair is seen once from here: its largest value
-                # over the particles that lead the pairs is the largest over all pairs
-                mu_i = max(mu_i, h * abs(u_dot_x) * inv_r2_eta2)
-                if is_on(xsph):
-                    w = xsph_weight(xsph, p)
-                    xs_x -= w * volj * du
-                    xs_y -= w * volj * dv
-                    xvx[j] += w * voli * du
-                    xvy[j] += w * voli * dv
-                gxx, gxy, gyx, gyy = gradient_pair(sps, p, voli, volj)
-                g_xx += gxx
-                g_xy += gxy
-                g_yx += gyx
-                g_yy += gyy
-        # the walls around it: every cell of the stencil, from this side only
+                near[m] = j
+                m += dx * dx + dy * dy < cut2
+        for n_near in range(m):
+            j = near[n_near]
+            dx = xi - x[j]
+            dy = yi - y[j]
+            r2 = dx * dx + dy * dy
+            q = math.sqrt(r2) * inv_h
+            f = nf * shape_f(kernel, q)
+            du = vxi - vx[j]
+            dv = vyi - vy[j]
+            inv_r2_eta2 = 1.0 / (r2 + eta2)
+            p = Pair(kernel, i, j, dx, dy, r2, q, f, nw, h, inv_r2_eta2, du, dv, du, dv,
+                     rhoi, rho[j])
+            mj, volj = mass[j], vol[j]
+            u_dot_x = du * dx + dv * dy
+            # Eq. 3: u_ab . grad_a W_ab is the same seen from either particle
+            cont = u_dot_x * f
+            psi = pair_diffusion(diffusion, rhoi, rho[j], dx, dy) * (-f * r2) * inv_r2_eta2
+            d_rho += mj * cont + volj * psi
+            drho[j] += mi * cont - voli * psi
+            f_x, f_y = _force(pressure, laminar, artificial, tensile, sps, p)
+            a_x += mj * f_x
+            a_y += mj * f_y
+            ax[j] -= mi * f_x
+            ay[j] -= mi * f_y
+            # mu is symmetric and every pair is seen once from here: its largest value
+            # over the particles that lead the pairs is the largest over all pairs
+            mu_i = max(mu_i, h * abs(u_dot_x) * inv_r2_eta2)
+            if is_on(xsph):
+                w = xsph_weight(xsph, p)
+                xs_x -= w * volj * du
+                xs_y -= w * volj * dv
+                xvx[j] += w * voli * du
+                xvy[j] += w * voli * dv
+            gxx, gxy, gyx, gyy = gradient_pair(sps, p, voli, volj)
+            g_xx += gxx
+            g_xy += gxy
+            g_yx += gyx
+            g_yy += gyy
+        # the walls around it: every cell of the stencil, from this side only, listed first
+        # as the fluid is (the support of the pair's own h_ab)
+        need = 0
+        for oa in range(a_lo, a_hi):
+            need += s_start[oa * n_b + b_hi] - s_start[oa * n_b + b_lo]
+        if need > near.shape[0]:
+            near = np.empty(2 * need, np.int64)
+        m = 0
         for oa in range(a_lo, a_hi):
             for kk in range(s_start[oa * n_b + b_lo], s_start[oa * n_b + b_hi]):
                 s = s_index[kk]
                 j = n_fluid + s
                 dx = xi - x[j]
                 dy = yi - y[j]
-                r2 = dx * dx + dy * dy
-                h_j = P.h[j]
-                if h_j == h:  # the walls share the fluid's h: its kernel factors
-                    hij, inv_hij, nw_ij, nf_ij, cut2_ij, eta2_ij = h, inv_h, nw, nf, cut2, eta2
-                else:  # a paddle with an h of its own (the paper's): the pair's h_ab
-                    hij = 0.5 * (h + h_j)
-                    inv_hij = 1.0 / hij
-                    nw_ij = sigma * inv_hij * inv_hij
-                    nf_ij = nw_ij * inv_hij * inv_hij
-                    cut2_ij = (kernel.support * hij) ** 2
-                    eta2_ij = 0.01 * hij * hij
-                if r2 >= cut2_ij:
-                    continue
-                q = math.sqrt(r2) * inv_hij
-                f = nf_ij * shape_f(kernel, q)
-                du = vxi - vx[j]
-                dv = vyi - vy[j]
-                inv_r2_eta2 = 1.0 / (r2 + eta2_ij)
-                du_v, dv_v = wall_velocity_difference(walls, du, dv, vxi, vyi, j)
-                p = Pair(kernel, i, j, dx, dy, r2, q, f, nw_ij, hij, inv_r2_eta2, du, dv, du_v,
-                         dv_v, rhoi, rho[j])
-                mj, volj = mass[j], vol[j]
-                u_dot_x = du * dx + dv * dy
-                d_rho += mj * u_dot_x * f
-                if extrapolated(walls):  # Adami walls mirror the fluid's density: diffuse too
-                    d_rho += volj * (pair_diffusion(diffusion, rhoi, rho[j], dx, dy)
-                                     * (-f * r2) * inv_r2_eta2)
-                f_x, f_y = _force(pressure, laminar, artificial, tensile, sps, p)
-                w_x, w_y = wall_force(walls, dx, dy, r2)
-                a_x += mj * f_x + w_x
-                a_y += mj * f_y + w_y
-                add_load(loads, stripe, s, -mi * (mj * f_x + w_x), -mi * (mj * f_y + w_y),
-                         x[j], y[j])
-                mu_i = max(mu_i, hij * abs(u_dot_x) * inv_r2_eta2)
-                gxx, gxy, gyx, gyy = gradient_one(sps, p, volj)
-                g_xx += gxx
-                g_xy += gxy
-                g_yx += gyx
-                g_yy += gyy
+                support = kernel.support * (0.5 * (h + P.h[j]))
+                near[m] = s
+                m += dx * dx + dy * dy < support * support
+        for n_near in range(m):
+            s = near[n_near]
+            j = n_fluid + s
+            dx = xi - x[j]
+            dy = yi - y[j]
+            r2 = dx * dx + dy * dy
+            h_j = P.h[j]
+            if h_j == h:  # the walls share the fluid's h: its kernel factors
+                hij, inv_hij, nw_ij, nf_ij, eta2_ij = h, inv_h, nw, nf, eta2
+            else:  # a paddle with an h of its own (the paper's): the pair's h_ab
+                hij = 0.5 * (h + h_j)
+                inv_hij = 1.0 / hij
+                nw_ij = sigma * inv_hij * inv_hij
+                nf_ij = nw_ij * inv_hij * inv_hij
+                eta2_ij = 0.01 * hij * hij
+            q = math.sqrt(r2) * inv_hij
+            f = nf_ij * shape_f(kernel, q)
+            du = vxi - vx[j]
+            dv = vyi - vy[j]
+            inv_r2_eta2 = 1.0 / (r2 + eta2_ij)
+            du_v, dv_v = wall_velocity_difference(walls, du, dv, vxi, vyi, j)
+            p = Pair(kernel, i, j, dx, dy, r2, q, f, nw_ij, hij, inv_r2_eta2, du, dv, du_v,
+                     dv_v, rhoi, rho[j])
+            mj, volj = mass[j], vol[j]
+            u_dot_x = du * dx + dv * dy
+            d_rho += mj * u_dot_x * f
+            if extrapolated(walls):  # Adami walls mirror the fluid's density: diffuse too
+                d_rho += volj * (pair_diffusion(diffusion, rhoi, rho[j], dx, dy)
+                                 * (-f * r2) * inv_r2_eta2)
+            f_x, f_y = _force(pressure, laminar, artificial, tensile, sps, p)
+            w_x, w_y = wall_force(walls, dx, dy, r2)
+            a_x += mj * f_x + w_x
+            a_y += mj * f_y + w_y
+            add_load(loads, stripe, s, -mi * (mj * f_x + w_x), -mi * (mj * f_y + w_y),
+                     x[j], y[j])
+            mu_i = max(mu_i, hij * abs(u_dot_x) * inv_r2_eta2)
+            gxx, gxy, gyx, gyy = gradient_one(sps, p, volj)
+            g_xx += gxx
+            g_xy += gxy
+            g_yx += gyx
+            g_yy += gyy
         drho[i] += d_rho
         ax[i] += a_x
         ay[i] += a_y
