@@ -91,9 +91,8 @@ def inspect_pair_loop(sim) -> dict:
     terms = sim._pair_terms()
     particles = rates.PairParticles(sim.x, sim.y, sim.vx, sim.vy, sim.rho, sim.vol, sim.mass,
                                     sim.h, sim.h_fluid)
-    args = (sim.kernel, particles, rates.pair_grid(sim.band_grid), terms.pressure, terms.laminar,
-            terms.artificial, terms.tensile, terms.sps, terms.xsph, terms.diffusion, sim.walls,
-            sim.loads, 0, sim.rates, 0, 0)
+    args = (sim.kernel, particles, rates.pair_grid(sim.band_grid), terms, sim.walls, sim.loads,
+            0, sim.rates, 0, 0)
     sig = tuple(rates._stripe_pairs.typeof_pyval(a) for a in args)
     fresh = numba.njit(error_model="numpy", fastmath=True)(rates._stripe_pairs.py_func)
     fresh.compile(sig)

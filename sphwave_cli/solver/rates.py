@@ -145,7 +145,8 @@ def compute_rates(kernel, particles, grid, terms, walls, loads, out):
     """All rates of change of the fluid (and the maxima's per-particle inputs): see the module
     docstring. The walls' state must be current (``solver.walls.wall_pass``). ``loads``: the
     bodies' loads to sum (``sph.loads``; ``Off()``: none), zeroed by the caller."""
-    # numba's parallel loops take flat tuples only: the terms go in one by one
+    # numba's parallel loops take flat tuples only: the terms go in one by one, and are put
+    # back together inside
     _rates_parallel(kernel, particles, grid, terms.pressure, terms.laminar, terms.artificial,
                     terms.tensile, terms.sps, terms.xsph, terms.diffusion, terms.gx, terms.gy,
                     walls, loads, out)
@@ -173,9 +174,10 @@ def _rates_parallel(kernel, particles, grid, pressure, laminar, artificial, tens
                 k_own, k_end = start[a0 * n_b], start[min(a0 + 2 * width, n_a) * n_b]
                 if parity == 0:
                     _zero(k_own, k_end, grid, sps, out)
-                _stripe_pairs(kernel, particles, grid, pressure, laminar, artificial, tensile,
-                              sps, xsph, diffusion, walls, loads, parity + 2 * m, out, k_own,
-                              start[a1 * n_b])
+                terms = Terms(pressure, laminar, artificial, tensile, sps, xsph, diffusion, gx,
+                              gy)
+                _stripe_pairs(kernel, particles, grid, terms, walls, loads, parity + 2 * m, out,
+                              k_own, start[a1 * n_b])
                 if parity == 1:
                     # both stripes that touch these particles are done
                     _finish(k_own, k_end, grid, particles, gx, gy, out)
@@ -234,19 +236,18 @@ def _finish(k0, k1, grid, particles, gx, gy, out):
 
 
 @njit(cache=True, inline="always")
-def _force(pressure, laminar, artificial, tensile, sps, p):
+def _force(terms, p):
     """The sum of every force term of the pair, per unit mass of the partner."""
-    fx, fy = pair_force(pressure, p)
-    lx, ly = pair_force(laminar, p)
-    vx, vy = pair_force(artificial, p)
-    tx, ty = pair_force(tensile, p)
-    sx, sy = pair_force(sps, p)
+    fx, fy = pair_force(terms.pressure, p)
+    lx, ly = pair_force(terms.laminar, p)
+    vx, vy = pair_force(terms.artificial, p)
+    tx, ty = pair_force(terms.tensile, p)
+    sx, sy = pair_force(terms.sps, p)
     return fx + lx + vx + tx + sx, fy + ly + vy + ty + sy
 
 
 @njit(cache=True, error_model="numpy", fastmath=True)
-def _stripe_pairs(kernel, particles, grid, pressure, laminar, artificial, tensile, sps, xsph,
-                  diffusion, walls, loads, stripe, out, k_first, k_last):
+def _stripe_pairs(kernel, particles, grid, terms, walls, loads, stripe, out, k_first, k_last):
     """Every pair whose first particle is the fluid particle index[k_first:k_last]: with fluid,
     the rest of its own cell and the ``reach`` cells after it in its band-row, and the
     2 reach + 1 cells of each of the ``reach`` band-rows after it (each pair once); with solids,
@@ -259,6 +260,7 @@ def _stripe_pairs(kernel, particles, grid, pressure, laminar, artificial, tensil
     f_start, f_index, s_start, s_index = (grid.fluid_start, grid.fluid_index, grid.solid_start,
                                           grid.solid_index)
     n_a, n_b, reach, n_fluid = grid.n_a, grid.n_b, grid.reach, grid.n_fluid
+    sps, xsph, diffusion = terms.sps, terms.xsph, terms.diffusion
     sigma = kernel.sigma
     h = P.h_fluid
     inv_h = 1.0 / h
@@ -325,7 +327,7 @@ def _stripe_pairs(kernel, particles, grid, pressure, laminar, artificial, tensil
             psi = pair_diffusion(diffusion, rhoi, rho[j], dx, dy) * (-f * r2) * inv_r2_eta2
             d_rho += mj * cont + volj * psi
             drho[j] += mi * cont - voli * psi
-            f_x, f_y = _force(pressure, laminar, artificial, tensile, sps, p)
+            f_x, f_y = _force(terms, p)
             a_x += mj * f_x
             a_y += mj * f_y
             ax[j] -= mi * f_x
@@ -390,7 +392,7 @@ def _stripe_pairs(kernel, particles, grid, pressure, laminar, artificial, tensil
             if extrapolated(walls):  # Adami walls mirror the fluid's density: diffuse too
                 d_rho += volj * (pair_diffusion(diffusion, rhoi, rho[j], dx, dy)
                                  * (-f * r2) * inv_r2_eta2)
-            f_x, f_y = _force(pressure, laminar, artificial, tensile, sps, p)
+            f_x, f_y = _force(terms, p)
             w_x, w_y = wall_force(walls, dx, dy, r2)
             a_x += mj * f_x + w_x
             a_y += mj * f_y + w_y

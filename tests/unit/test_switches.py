@@ -160,9 +160,8 @@ def _float_ops(overrides):
     particles = rates.PairParticles(sim.x, sim.y, sim.vx, sim.vy, sim.rho, sim.vol, sim.mass,
                                     sim.h, sim.h_fluid)
     sig = tuple(rates._stripe_pairs.typeof_pyval(a) for a in (
-        sim.kernel, particles, rates.pair_grid(sim.band_grid), terms.pressure, terms.laminar,
-        terms.artificial, terms.tensile, terms.sps, terms.xsph, terms.diffusion, sim.walls,
-        sim.loads, 0, sim.rates, 0, 0))
+        sim.kernel, particles, rates.pair_grid(sim.band_grid), terms, sim.walls, sim.loads, 0,
+        sim.rates, 0, 0))
     # a fresh, uncached compilation of the same function (numba cannot inspect cached code)
     fresh = numba.njit(error_model="numpy", fastmath=True)(rates._stripe_pairs.py_func)
     fresh.compile(sig)
