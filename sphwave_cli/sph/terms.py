@@ -15,8 +15,10 @@ The generic functions, for the pair (a, b) with x_ab = x_a - x_b and grad_a W_ab
 * ``is_on(term)``: False for ``Off``, True otherwise (a compile-time constant);
 
 and the term-specific ones declared in each term's module (``xsph_weight``, the SPS velocity
-gradient, ``pair_diffusion``). Adding a term: one module with its type and its overloads, one
-field in ``solver.rates.Terms``, one schema key.
+gradient, ``pair_diffusion``). Adding a force term: one module with its type and its
+overloads; one field in ``solver.rates.Terms``, its line in ``rates._force`` and its place among
+``rates._rates_parallel``'s flat arguments (numba's parallel loops take no nested tuples); its
+value in ``Simulation._pair_terms``; one schema key.
 """
 from __future__ import annotations
 
