@@ -1,0 +1,87 @@
+#!/usr/bin/env python
+"""The irregular case's dx ladder (issue 28): the gauge statistics at each dx, side by side,
+and the change from one dx to the next.
+
+Each rung is a ``scripts/flume_lab.py irregular`` run whose statistics file sits in
+``BENCH/dx<dx>/flume_irregular_stats.json``::
+
+    python scripts/flume_lab.py irregular --set particles.dx=0.03 \\
+        --runs out/ladder/dx0.030 --bench bench/irregular_ladder/dx0.030
+    ...
+    python scripts/irregular_ladder.py            # writes bench/irregular_ladder.md
+
+Over the common window (the same for every gauge and every dx): Hs, its error against the
+second-order prediction, the correlation with it at the best lag and that lag. A rung missing
+(not run yet) is left out, and the note says which.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def rungs(bench: Path) -> list[dict]:
+    out = []
+    for path in sorted(bench.glob("dx*/flume_irregular_stats.json")):
+        doc = json.loads(path.read_text())
+        doc["path"] = str(path.relative_to(ROOT)) if path.is_relative_to(ROOT) else str(path)
+        out.append(doc)
+    return sorted(out, key=lambda d: -d["dx_m"])
+
+
+def common(doc: dict) -> dict:
+    return {r["gauge"]: r for r in doc["rows"] if r["window"] == "common window"}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--bench", type=Path, default=ROOT / "bench" / "irregular_ladder")
+    ap.add_argument("--out", type=Path, default=ROOT / "bench" / "irregular_ladder.md")
+    args = ap.parse_args(argv)
+    docs = rungs(args.bench)
+    if not docs:
+        sys.exit(f"irregular_ladder: no {args.bench}/dx*/flume_irregular_stats.json yet")
+    gauges = list(common(docs[0]))
+    windows = {tuple(round(t, 3) for t in d["common_window_s"]) for d in docs}
+    lines = ["# The irregular case's dx ladder", "",
+             "Command: `python scripts/irregular_ladder.py`, from the statistics of each rung's "
+             "`scripts/flume_lab.py irregular` run (each rung's command is in its file):", ""]
+    lines += [f"- dx = {d['dx_m']} m: `{d['command']}` (`{d['path']}`)" for d in docs]
+    lines += ["", "Over the common window (t = " + ", ".join(f"{a:.2f}-{b:.2f}" for a, b in
+                                                      sorted(windows)) + " s), each gauge "
+              "against the second-order prediction (`sphwave motion --predict --order 2`): Hs, "
+              "its error, the correlation at the best lag, and the lag (negative: the run is "
+              "early).", "",
+              "| gauge | " + " | ".join(f"dx {d['dx_m']} m" for d in docs) + " |",
+              "|---|" + "---|" * len(docs)]
+    for g in gauges:
+        cells = []
+        for d in docs:
+            r = common(d).get(g)
+            cells.append("-" if r is None else
+                         f"Hs {r['Hs_m']:.4f} m ({r['Hs_err_pct_2']:+.1f} %), r {r['corr_at_lag_2']:.3f}"
+                         f" at {r['lag_s_2']:+.3f} s")
+        lines.append(f"| {g} | " + " | ".join(cells) + " |")
+    if len(docs) > 1:
+        lines += ["", "The change in Hs from one dx to the next finer one, in % of the finer "
+                  "one's Hs (falling when the run converges):", "",
+                  "| gauge | " + " | ".join(f"{a['dx_m']} -> {b['dx_m']}" for a, b in
+                                           zip(docs, docs[1:])) + " |",
+                  "|---|" + "---|" * (len(docs) - 1)]
+        for g in gauges:
+            cells = []
+            for a, b in zip(docs, docs[1:]):
+                ra, rb = common(a).get(g), common(b).get(g)
+                cells.append("-" if ra is None or rb is None else
+                             f"{100 * (ra['Hs_m'] - rb['Hs_m']) / rb['Hs_m']:+.1f} %")
+            lines.append(f"| {g} | " + " | ".join(cells) + " |")
+    args.out.write_text("\n".join(lines) + "\n")
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
