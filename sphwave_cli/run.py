@@ -37,8 +37,8 @@ from sphwave_cli.solver.timestep import time_step
 # break, x1.05-1.11 for the flumes) is inside them. Per kernel, i.e. per shipped model: the
 # cubic at h = 1.3 dx is the paper's model (cases/dambreak.toml: 46 154 start-dt steps of 25 664
 # particles in 7 min 13 s on 2 threads -> 2.74 M); the Wendland at h = 2 dx the wave model
-# (regular_wave 87 s -> 3.70 M, flap_wave 167 s -> 3.54 M, irregular_wave 26 min 55 s -> 2.75 M:
-# 3.1 M lands within 20 % of the three). One thread: the 2-thread rate times bench_speed's
+# (regular_wave 87 s -> 3.70 M, flap_wave 167 s -> 3.54 M, irregular_wave 26 min 55 s -> 2.75 M,
+# 24 min 5 s -> 3.07 M since the pair loop lists its candidates: 3.1 M lands within 20 %). One thread: the 2-thread rate times bench_speed's
 # 1/2-thread ratio (0.58 for the dam break, 0.54-0.63 for the flumes). The pair count, and so
 # the cost, grows as h^2 from the calibration's h. How it was measured: docs/performance.md.
 CALIBRATION = {  # kernel: (h / dx measured at, {threads: start-dt particle-steps/s})
