@@ -11,8 +11,9 @@ Each rung is a ``scripts/flume_lab.py irregular`` run whose statistics file sits
     python scripts/irregular_ladder.py            # writes bench/irregular_ladder.md
 
 Over the common window (the same for every gauge and every dx): Hs, its error against the
-second-order prediction, the correlation with it at the best lag and that lag. A rung missing
-(not run yet) is left out, and the note says which.
+second-order prediction, the correlation with it at the best lag and that lag. A rung not run
+yet is left out. With ``BENCH/paper_dx<dx>/`` (the same run with ``--set model=paper``), the
+paper's model beside the wave model at that dx.
 """
 from __future__ import annotations
 
@@ -35,6 +36,33 @@ def rungs(bench: Path) -> list[dict]:
 
 def common(doc: dict) -> dict:
     return {r["gauge"]: r for r in doc["rows"] if r["window"] == "common window"}
+
+
+def paper_rows(bench: Path, docs: list[dict]) -> list[str]:
+    """The paper's model at a rung's dx (``BENCH/paper_dx<dx>/``, the same flume_lab run with
+    ``--set model=paper``) beside the wave model: each gauge's Hs against the second-order
+    prediction over its own window and the common one, and how much of the paper's shortfall the
+    wave model removes."""
+    out = []
+    for path in sorted(bench.glob("paper_dx*/flume_irregular_stats.json")):
+        paper = json.loads(path.read_text())
+        wave = next((d for d in docs if abs(d["dx_m"] - paper["dx_m"]) < 1e-9), None)
+        if wave is None:
+            continue
+        out += ["", f"The paper's model at dx = {paper['dx_m']} m (`{paper['command']}`) beside "
+                "the wave model: Hs against the second-order prediction; the last column is the "
+                "share of the paper's shortfall that the wave model removes (where the paper's "
+                "Hs is low).", "",
+                "| gauge | window | paper | wave model | shortfall removed |", "|---|---|---|---|---|"]
+        for r in paper["rows"]:
+            w = next((x for x in wave["rows"] if x["gauge"] == r["gauge"]
+                      and x["window"] == r["window"]), None)
+            if w is None or r["window"] == "whole record":
+                continue
+            ep, ew = r["Hs_err_pct_2"], w["Hs_err_pct_2"]
+            removed = f"{100 * (ew - ep) / -ep:.0f} %" if ep < 0 else "-"
+            out.append(f"| {r['gauge']} | {r['window']} | {ep:+.1f} % | {ew:+.1f} % | {removed} |")
+    return out
 
 
 def main(argv=None):
@@ -79,6 +107,7 @@ def main(argv=None):
                 cells.append("-" if ra is None or rb is None else
                              f"{100 * (ra['Hs_m'] - rb['Hs_m']) / rb['Hs_m']:+.1f} %")
             lines.append(f"| {g} | " + " | ".join(cells) + " |")
+    lines += paper_rows(args.bench, docs)
     args.out.write_text("\n".join(lines) + "\n")
     print(f"wrote {args.out}")
 
