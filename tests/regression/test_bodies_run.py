@@ -140,14 +140,17 @@ def test_bad_floating_input_is_one_line_and_exit_2(override, expect):
     assert expect in lines[0], lines
 
 
-def test_dynamic_walls_without_the_repulsive_force_run(tmp_path):
-    """``boundary.repulsive = false`` with dynamic walls (DualSPHysics' DBC): check and run
-    both work (they crashed run with a TypeError before)."""
-    args = ["--set", "boundary.repulsive=false"]
-    res = run_cli("check", CASES / "dambreak_coarse.toml", *args)
+def test_dynamic_walls_without_the_repulsive_force_check():
+    """``boundary.repulsive = false`` with dynamic walls (DualSPHysics' DBC): check names it."""
+    res = run_cli("check", CASES / "dambreak_coarse.toml", "--set", "boundary.repulsive=false")
     assert res.returncode == 0 and "dynamic walls (no repulsive force)" in res.stdout
+
+
+@pytest.mark.slow  # a pair-loop variant of its own to compile (about 11 s cold)
+def test_dynamic_walls_without_the_repulsive_force_run(tmp_path):
+    """... and a run works (it crashed with a TypeError before)."""
     res = run_cli("run", CASES / "dambreak_coarse.toml", "--out", tmp_path / "o", "-q",
-                  "--max-steps", "5", *args)
+                  "--max-steps", "5", "--set", "boundary.repulsive=false")
     assert res.returncode == 0, res.stderr
 
 

@@ -59,6 +59,7 @@ def test_the_wave_model_keeps_the_standing_wave(tmp_path):
     assert spacing == pytest.approx(0.5 * period, rel=0.05)
 
 
+@pytest.mark.slow  # the control of the band above: the paper's set-up compiled and run (12 s)
 def test_the_papers_set_up_fails_the_same_band(tmp_path):
     """The band is not one every scheme meets: the shipped cubic set-up damps the mode far
     faster (so a change that makes the wave model as dissipative fails the test above)."""
