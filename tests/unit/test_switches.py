@@ -128,7 +128,12 @@ def _rates(cloud, nu=None, art=None, xsph=None, ddiff=None, tensile=None, sps=No
                       gravity=(0.0, -9.81))
 
 
-@pytest.mark.parametrize("term", ["nu", "art", "xsph", "ddiff", "tensile", "sps"])
+# each term is a fresh compilation of the pair loop (about 7 s cold): the four that the shipped
+# models use in the default tier, the two that neither uses (artificial viscosity, the tensile
+# correction) in the slow tier
+@pytest.mark.parametrize("term", ["nu", "xsph", "ddiff", "sps",
+                                  *(pytest.param(t, marks=pytest.mark.slow)
+                                    for t in ("art", "tensile"))])
 def test_a_term_that_is_off_computes_what_its_zero_coefficient_does(cloud, term):
     """None (compiled out) against the same term with its coefficient zero: the same rates to
     rounding (fastmath may contract the two specialisations differently); and the term with a
