@@ -78,7 +78,7 @@ def test_the_wave_model_gives_the_same_bits_on_one_and_two_threads(flume):
 
 @pytest.mark.parametrize("integrator, calls, extra", [
     ("pec", 11, []), ("symplectic", 20, []),
-    ("verlet", 10, ["particles.kernel=cubic"])])  # the check refuses Wendland + diffusion + Verlet
+    ("verlet", 10, ["model='paper'"])])  # the paper's own scheme (and the pins' compiled loop)
 def test_pec_evaluates_the_forces_once_a_step(monkeypatch, flume, integrator, calls, extra):
     """PEC predicts with the last step's midpoint rates: 10 steps take 11 evaluations (the
     first step has none to reuse); the symplectic scheme takes two a step, Verlet one. The
