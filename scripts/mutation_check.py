@@ -227,7 +227,7 @@ MUTATIONS = [
              "a body's horizontal load summed with the fluid's sign, not the reaction's",
              ["tests/unit/test_bodies.py", "tests/regression/test_bodies_run.py"]),
     Mutation("loads_moment_at_fluid", "sphwave_cli/solver/rates.py",
-             "                         x[j], y[j])", "                         xi, yi)",
+             "                     x[j], y[j])", "                     xi, yi)",
              "a pair's reaction taken at the fluid particle for the body's moment",
              ["tests/unit/test_bodies.py"]),
     Mutation("rigid_rotation_transposed", "sphwave_cli/solver/bodies.py",
