@@ -257,11 +257,15 @@ def test_pair_loads_are_the_fluids_reaction_to_the_body():
     vx, vy = rng.normal(0, 0.1, x.size), rng.normal(0, 0.1, x.size)
     h, mass = np.full(x.size, 1.3 * dx), np.full(x.size, 1000 * dx * dx)
     kw = dict(nu=1e-6, repulsive=(dx, 10.0), walls="dynamic", reach=2)
+    # an SPS stress (Eq. 11): the one pair force not along x_ab, so the moment sees where each
+    # pair's reaction acts (for central forces the fluid's end and the body's give the same)
+    stress = tuple(rng.normal(0.0, 5e-3, x.size) for _ in range(3))
     slot = np.r_[np.full(n_f, -1), np.zeros(20, int)]
     args = (CubicSpline(), x, y, vx, vy, rho, kind, pterm, h, mass)
-    with_body = pair_rates(*args, load_slot=slot, **kw)
+    with_body = pair_rates(*args, load_slot=slot, stress=stress, **kw)
     alone = pair_rates(CubicSpline(), fx, fy, vx[:n_f], vy[:n_f], rho[:n_f], kind[:n_f],
-                       pterm[:n_f], h[:n_f], mass[:n_f], **kw)
+                       pterm[:n_f], h[:n_f], mass[:n_f], stress=tuple(a[:n_f] for a in stress),
+                       **kw)
     gained = mass[:n_f, None] * np.column_stack([with_body["ax"][:n_f] - alone["ax"],
                                                  with_body["ay"][:n_f] - alone["ay"]])
     fx_b, fy_b, m0 = with_body["loads"][0]
@@ -273,13 +277,14 @@ def test_pair_loads_are_the_fluids_reaction_to_the_body():
     for b in range(20):
         keep = np.r_[np.arange(n_f), n_f + b]
         one = pair_rates(CubicSpline(), *(a[keep] for a in (x, y, vx, vy, rho, kind, pterm, h,
-                                                            mass)), **kw)
+                                                            mass)),
+                         stress=tuple(a[keep] for a in stress), **kw)
         f = -(mass[:n_f, None] * np.column_stack([one["ax"][:n_f] - alone["ax"],
                                                   one["ay"][:n_f] - alone["ay"]])).sum(axis=0)
         moment += bx[b] * f[1] - by[b] * f[0]
     assert m0 == pytest.approx(moment, rel=1e-10, abs=1e-10 * abs(fy_b) * dx)
-    two = pair_rates(*args, load_slot=slot, threads=2, **kw)
-    one = pair_rates(*args, load_slot=slot, threads=1, **kw)
+    two = pair_rates(*args, load_slot=slot, threads=2, stress=stress, **kw)
+    one = pair_rates(*args, load_slot=slot, threads=1, stress=stress, **kw)
     assert np.array_equal(one["loads"], two["loads"])
 
 
