@@ -256,9 +256,10 @@ def test_pair_loads_are_the_fluids_reaction_to_the_body():
     pterm = (20.0 ** 2 * (rho - 1000.0)) / rho ** 2
     vx, vy = rng.normal(0, 0.1, x.size), rng.normal(0, 0.1, x.size)
     h, mass = np.full(x.size, 1.3 * dx), np.full(x.size, 1000 * dx * dx)
-    kw = dict(nu=1e-6, repulsive=(dx, 10.0), walls="dynamic", reach=2)
-    # an SPS stress (Eq. 11): the one pair force not along x_ab, so the moment sees where each
+    # the paper's terms (so the loop is the one the shipped paper-model runs compile), with an
+    # SPS stress (Eq. 11): the one pair force not along x_ab, so the moment sees where each
     # pair's reaction acts (for central forces the fluid's end and the body's give the same)
+    kw = dict(nu=1e-6, xsph=0.03, repulsive=(dx, 10.0), walls="dynamic", reach=2)
     stress = tuple(rng.normal(0.0, 5e-3, x.size) for _ in range(3))
     slot = np.r_[np.full(n_f, -1), np.zeros(20, int)]
     args = (CubicSpline(), x, y, vx, vy, rho, kind, pterm, h, mass)
