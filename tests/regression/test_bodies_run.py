@@ -28,6 +28,8 @@ def gate_case(tmp_path):
     return path
 
 
+@pytest.mark.slow  # three runs of the CLI (34 s cold): the default tier's largest item; the
+# floating box's resume test below keeps a body's resume and loads in the default tier
 def test_a_lifted_gate_resumes_bit_for_bit_and_writes_its_loads(tmp_path):
     case = gate_case(tmp_path)
     args = ["--end-time", "0.06", "-q", "--set", "output.snapshot_interval=0.02",
