@@ -33,7 +33,13 @@ runs' cost) and PNG pictures. The studies:
     The regular wave reflected off a vertical far wall, no damping zone, with and without
     active absorption: what the paddle sends back over what reaches it, from three gauges near
     the paddle (the rightward wave once the reflection is back, less the generated wave
-    measured before it came back, over the leftward wave).
+    measured before it came back, over the leftward wave), at each of ``--periods`` (the stroke
+    set for the case's steepness) and each of ``--tunings`` (``none``, or the absorption's
+    ``gain/phase``), beside the control loop's linear theory.
+``paddle-spectrum``
+    The same flume with a JONSWAP sea (tp the case's period): a run that absorbs at the far end
+    (the generated wave) and, per tuning, one against the bare wall; what the paddle sends back
+    per frequency bin, and its energy ratio over 0.7-1.5 fp.
 ``long``
     60 s with active absorption and the damping zone: the mean water level and H at the gauges
     over the last 30 s (5 s windows), and the paddle's drift.
@@ -76,7 +82,8 @@ from sphwave_cli.analysis.waves import (EmptyWindow, SingularSpacing, beat_varia
 ROOT = Path(__file__).resolve().parents[1]
 REGULAR = ROOT / "cases" / "regular_wave.toml"
 IRREGULAR = ROOT / "cases" / "irregular_wave.toml"
-STUDIES = ("irregular", "second-order", "damping", "beach", "paddle", "long")
+STUDIES = ("irregular", "second-order", "damping", "beach", "paddle", "paddle-spectrum",
+           "long")
 COARSE_DX = 0.05
 
 
@@ -405,57 +412,87 @@ def study_beach(lab):
 
 # --------------------------------------------------------------------------- paddle
 
+TUNINGS = {"none": [], "shallow/lowpass": ["absorption={gain='shallow', phase='lowpass'}"],
+           "design/lowpass": ["absorption={gain='design', phase='lowpass'}"],
+           "shallow/design": ["absorption={gain='shallow', phase='design'}"],
+           "design/design": ["absorption={gain='design', phase='design'}"]}
+
+
 def study_paddle(lab):
     """Early window: the generated wave alone; late window: generated + what the paddle sends
-    back of the wall's reflection, against that reflection."""
+    back of the wall's reflection, against that reflection. At each of ``--periods`` (the
+    stroke set for the case's wave steepness H/L) and each of ``--tunings`` (``none``: no
+    absorption; ``GAIN/PHASE``: absorption.gain and .phase)."""
+    from sphwave_cli.setup.geometry import build_scene
+    from sphwave_cli.solver.absorption import absorber_for, predicted_reflection
+
     width = 6.0 if lab.args.coarse else 11.5
     gauges = [1.0, 1.28, 1.75]
-    sets = ["geometry.walls=[]", f"geometry.tank.width={width}",
+    base = ["geometry.walls=[]", f"geometry.tank.width={width}",
             f"geometry.blocks.0.width={width}", f"gauges.elevation_x={gauges}"]
     if lab.args.coarse:  # a shorter ramp, so that the 6 m flume leaves two periods per window
-        sets.append("wavemaker.ramp_time=1.5")
+        base.append("wavemaker.ramp_time=1.5")
+    shipped = regular_theory(load_case(REGULAR, lab.sets(base)))
+    steepness = shipped.height / shipped.wavelength
+    periods = lab.args.periods or [shipped.period]
     results = {}
     lines = []
-    for label, extra in (("without", []), ("with", ["absorption={}"])):
-        theory = None
-        probe = load_case(REGULAR, sets)
-        theory = regular_theory(probe)
-        cg, ramp, big = theory.group_speed, probe.wavemaker.ramp_time, max(gauges)
-        early = (ramp + big / cg + theory.period, (2 * width - big) / cg)
-        late0 = ramp + (2 * width + big) / cg + theory.period  # the paddle's return is back
-        late1 = late0 + 2 * (width - big) / cg - theory.period  # before the second wall return
-        n_late = max(math.floor((late1 - late0) / theory.period), 0)
-        end = late0 + n_late * theory.period + 0.5
-        folder, shown, summary = lab.run(f"paddle_{label}", REGULAR, sets + extra, end)
-        lines.append(run_line(f"absorption {label}", shown, summary))
-        _, data = folder.gauge(ELEVATION)
-        t, x = data[:, 0], np.asarray(gauges)
-        n_early = math.floor((early[1] - early[0]) / theory.period)
-        if n_early < 2 or n_late < 2:
-            raise SystemExit(f"flume_lab: paddle: windows of {n_early} and {n_late} periods: "
-                             "make the flume longer")
-        gen, back_e, _ = regular_reflection(t, data[:, 1:], x, theory.omega, theory.depth,
-                                            t_from=early[0],
-                                            t_to=early[0] + n_early * theory.period)
-        right, left, _ = regular_reflection(t, data[:, 1:], x, theory.omega, theory.depth,
-                                            t_from=late0, t_to=late0 + n_late * theory.period)
-        kp = abs(right - gen) / abs(left)
-        # the flume's own damping on the way gauges -> paddle -> gauges, from the wall's round
-        # trip (a vertical wall reflects all): |left| / |generated| = exp(-kappa 2 (W - x_mid))
-        x_mid = float(np.mean(x))
-        kappa = -math.log(abs(left) / abs(gen)) / (2.0 * (width - x_mid))
-        results[label] = {"generated_m": abs(gen), "left_early_m": abs(back_e),
-                          "right_late_m": abs(right), "left_late_m": abs(left),
-                          "paddle_kr": kp, "kappa_per_m": kappa,
-                          "paddle_kr_damping_corrected": kp * math.exp(2.0 * kappa * x_mid),
-                          "early_s": [early[0], early[0] + n_early * theory.period],
-                          "late_s": [late0, late0 + n_late * theory.period],
-                          "summary": summary, "command": shown}
-        if label == "with":
-            _, pad = folder.gauge(PADDLE_RECORD)
-            results[label]["paddle_offset_mean_m"] = float(np.mean(pad[:, 1]))
+    for period in periods:
+        sets = base + [f"wavemaker.period={period!r}"]
+        probe = regular_theory(load_case(REGULAR, lab.sets(sets)))
+        stroke = steepness * probe.wavelength / (probe.height / probe.stroke)
+        sets.append(f"wavemaker.stroke={stroke:.5g}")
+        for label in lab.args.tunings:
+            extra = TUNINGS[label]
+            case = load_case(REGULAR, lab.sets(sets + extra))
+            theory = regular_theory(case)
+            cg, ramp, big = theory.group_speed, case.wavemaker.ramp_time, max(gauges)
+            early = (ramp + big / cg + theory.period, (2 * width - big) / cg)
+            late0 = ramp + (2 * width + big) / cg + theory.period  # the paddle's return is back
+            late1 = late0 + 2 * (width - big) / cg - theory.period  # before the second wall return
+            n_late = max(math.floor((late1 - late0) / theory.period), 0)
+            n_early = math.floor((early[1] - early[0]) / theory.period)
+            if n_early < 2 or n_late < 2:
+                raise SystemExit(f"flume_lab: paddle: T = {period:g} s: windows of {n_early} and "
+                                 f"{n_late} periods: make the flume longer")
+            end = late0 + n_late * theory.period + 0.5
+            name = f"paddle_T{period:g}_{label.replace('/', '_')}"
+            folder, shown, summary = lab.run(name, REGULAR, sets + extra, end)
+            lines.append(run_line(f"T = {period:g} s, absorption {label}", shown, summary))
+            _, data = folder.gauge(ELEVATION)
+            t, x = data[:, 0], np.asarray(gauges)
+            gen, back_e, _ = regular_reflection(t, data[:, 1:], x, theory.omega, theory.depth,
+                                                t_from=early[0],
+                                                t_to=early[0] + n_early * theory.period)
+            right, left, _ = regular_reflection(t, data[:, 1:], x, theory.omega, theory.depth,
+                                                t_from=late0, t_to=late0 + n_late * theory.period)
+            kp = abs(right - gen) / abs(left)
+            # the flume's own damping on the way gauges -> paddle -> gauges, from the wall's
+            # round trip (a vertical wall reflects all): |left| / |generated| =
+            # exp(-kappa 2 (W - x_mid))
+            x_mid = float(np.mean(x))
+            kappa = -math.log(abs(left) / abs(gen)) / (2.0 * (width - x_mid))
+            row = {"period_s": period, "kd": theory.kh, "stroke_m": stroke, "tuning": label,
+                   "generated_m": abs(gen), "left_early_m": abs(back_e),
+                   "right_late_m": abs(right), "left_late_m": abs(left), "paddle_kr": kp,
+                   "kappa_per_m": kappa,
+                   "paddle_kr_damping_corrected": kp * math.exp(2.0 * kappa * x_mid),
+                   "early_s": [early[0], early[0] + n_early * theory.period],
+                   "late_s": [late0, late0 + n_late * theory.period],
+                   "summary": summary, "command": shown}
+            if case.absorption is not None:
+                scene = build_scene(case, REGULAR.parent)
+                ab = absorber_for(case, scene, scene.paddle_signal)  # the run's own controller
+                row.update(probe_x_m=ab.probe_x, gain_per_s=ab.gain, delay_s=ab.delay,
+                           linear_theory_kr=predicted_reflection(
+                               theory.omega, ab.gain, ab.delay, ab.depth, ab.g, ab.probe_x,
+                               ab.filter_time, ab.drift_time))
+                _, pad = folder.gauge(PADDLE_RECORD)
+                row["paddle_offset_mean_m"] = float(np.mean(pad[:, 1]))
+            results[name] = row
     lines += ["", f"Three gauges near the paddle (x = {', '.join(f'{v:g}' for v in gauges)} m), "
-              f"a vertical wall at {width:g} m, no damping zone. The rightward wave over the early "
+              f"a vertical wall at {width:g} m, no damping zone; at each period the stroke gives "
+              f"the case's steepness H/L = {steepness:.4f}. The rightward wave over the early "
               "window (before the wall's reflection is back) is the generated one; over the late "
               "window (the wall's reflection has reached the paddle and what the paddle sent "
               "back of it has reached the gauges, before the wall's second reflection) the "
@@ -464,15 +501,101 @@ def study_paddle(lab):
               "That wave travelled twice the gauges' distance from the paddle more than the "
               "leftward one: corrected for the flume's damping kappa, measured on the wall's "
               "round trip (|leftward| / |generated| = exp(-2 kappa (W - x_mid)), the vertical "
-              "wall reflecting all), it is the last column.", "",
-              "| absorption | generated (m) | leftward late (m) | rightward late (m) | paddle sends "
-              "back | kappa (1/m) | corrected for damping |", "|---|---|---|---|---|---|---|"]
-    for label, r in results.items():
-        lines.append(f"| {label} | {r['generated_m']:.4f} | {r['left_late_m']:.4f} | "
-                     f"{r['right_late_m']:.4f} | **{100 * r['paddle_kr']:.0f} %** | "
-                     f"{r['kappa_per_m']:.3f} | {100 * r['paddle_kr_damping_corrected']:.0f} % |")
+              "wall reflecting all), it is the column after. The last column is the linear "
+              "theory of the control loop (sphwave_cli/solver/absorption.py, "
+              "`predicted_reflection`: far field, no evanescent modes). Tuning: "
+              "`absorption.gain` / `absorption.phase` (`none`: no absorption).", "",
+              "| T (s) | kd | tuning | generated (m) | leftward late (m) | rightward late (m) | "
+              "paddle sends back | kappa (1/m) | corrected for damping | linear theory |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in results.values():
+        theory_kr = f"{100 * r['linear_theory_kr']:.1f} %" if "linear_theory_kr" in r else "100 %"
+        lines.append(f"| {r['period_s']:g} | {r['kd']:.2f} | {r['tuning']} | "
+                     f"{r['generated_m']:.4f} | {r['left_late_m']:.4f} | "
+                     f"{r['right_late_m']:.4f} | **{100 * r['paddle_kr']:.1f} %** | "
+                     f"{r['kappa_per_m']:.3f} | {100 * r['paddle_kr_damping_corrected']:.1f} % | "
+                     f"{theory_kr} |")
     lab.write("paddle", "Active absorption at the paddle: what it sends back of what reaches it",
               lines, results)
+
+
+def study_paddle_spectrum(lab):
+    """The paddle's absorption of an irregular sea: a JONSWAP spectrum (tp = the case's period,
+    Hs for the case's steepness) in the paddle flume. Run A: no absorption, a damping zone
+    before the far wall, so nothing comes back (the generated wave alone); runs B: the wall
+    bare, absorption on. Over one window after every band frequency's first return from the
+    paddle, per frequency bin (Mansard & Funke over three gauges): what the paddle sends back is
+    B's rightward wave less A's, against B's leftward wave; Kr the energy ratio over the band."""
+    from sphwave_cli.analysis.waves import reflection_analysis
+    from sphwave_cli.setup.geometry import build_scene
+    from sphwave_cli.solver.absorption import absorber_for, predicted_reflection
+    from sphwave_cli.wavemaker.theory import group_speed
+
+    width = 6.0 if lab.args.coarse else 11.5
+    gauges = [1.0, 1.28, 1.75]
+    shipped = regular_theory(load_case(REGULAR, lab.sets([])))
+    tp = shipped.period
+    hs = round(0.6 * shipped.height, 4)  # about the regular wave's steepness at the peak
+    base = ["geometry.walls=[]", f"geometry.tank.width={width}",
+            f"geometry.blocks.0.width={width}", f"gauges.elevation_x={gauges}",
+            'wavemaker.signal="spectrum"', f"wavemaker.hs={hs}", f"wavemaker.tp={tp!r}"]
+    if lab.args.coarse:
+        base.append("wavemaker.ramp_time=1.5")
+    case = load_case(REGULAR, lab.sets(base))
+    depth, g = shipped.depth, 9.81
+    fp = 1.0 / tp
+    band = (0.7 * fp, 1.5 * fp)
+    slowest = group_speed(2.0 * math.pi * band[1], depth, g)
+    t_from = case.wavemaker.ramp_time + (2 * width + max(gauges)) / slowest + tp
+    t_to = t_from + (30.0 if lab.args.coarse else 40.0)
+    runs = {"generated": base + ["damping={}"]}
+    for label in lab.args.tunings:
+        if label != "none":
+            runs[label] = base + TUNINGS[label]
+    lines, results, spectra = [], {}, {}
+    x = np.asarray(gauges)
+    for label, sets in runs.items():
+        name = f"paddle_spectrum_{label.replace('/', '_')}"
+        folder, shown, summary = lab.run(name, REGULAR, sets, t_to + 0.5)
+        lines.append(run_line(f"spectrum, {label}", shown, summary))
+        _, data = folder.gauge(ELEVATION)
+        spectra[label] = reflection_analysis(data[:, 0], data[:, 1:], x, depth, g, band=band,
+                                             t_from=t_from, t_to=t_to)
+        results[label] = {"summary": summary, "command": shown}
+    gen = spectra["generated"]
+    lines += ["", f"JONSWAP Hs = {hs:g} m, tp = {tp:g} s (gamma 3.3) in the paddle flume (gauges "
+              f"at {', '.join(f'{v:g}' for v in gauges)} m, a vertical wall at {width:g} m); "
+              f"window {t_from:.2f}-{t_to:.2f} s (from the first return from the paddle of the "
+              f"band's slowest frequency), band {band[0]:.3f}-{band[1]:.3f} Hz (0.7-1.5 fp). "
+              "What the paddle sends back, bin by bin: the rightward wave of the run with the "
+              "bare wall less that of the run that absorbs at the far end (the generated wave), "
+              "over the leftward wave; Kr = sqrt(sum |sent back|^2 / sum |leftward|^2). The "
+              "linear theory column weights `predicted_reflection`^2 by the leftward energy per "
+              "bin.", "",
+              "| tuning | Hm0 incident, generated run (m) | leftward Hm0 (m) | paddle sends back "
+              "(Kr) | linear theory |", "|---|---|---|---|---|"]
+    for label, ref in spectra.items():
+        if label == "generated":
+            continue
+        back = ref.incident - gen.incident
+        e_left = np.abs(ref.reflected) ** 2
+        kr = float(math.sqrt(np.sum(np.abs(back) ** 2) / np.sum(e_left)))
+        run_case = load_case(REGULAR, lab.sets(runs[label]))
+        scene = build_scene(run_case, REGULAR.parent)
+        ab = absorber_for(run_case, scene, scene.paddle_signal)  # the run's own controller
+        theory_r = np.array([predicted_reflection(2 * math.pi * f, ab.gain, ab.delay, ab.depth,
+                                                  ab.g, ab.probe_x, ab.filter_time,
+                                                  ab.drift_time) for f in ref.frequencies])
+        kr_theory = float(math.sqrt(np.sum(theory_r ** 2 * e_left) / np.sum(e_left)))
+        results[label].update(paddle_kr=kr, linear_theory_kr=kr_theory,
+                              leftward_hm0_m=ref.reflected_height * math.sqrt(2.0),
+                              gain_per_s=ab.gain, delay_s=ab.delay, probe_x_m=ab.probe_x)
+        lines.append(f"| {label} | {gen.incident_height * math.sqrt(2.0):.4f} | "
+                     f"{ref.reflected_height * math.sqrt(2.0):.4f} | **{100 * kr:.1f} %** | "
+                     f"{100 * kr_theory:.1f} % |")
+    results["window_s"], results["band_hz"] = [t_from, t_to], list(band)
+    lab.write("paddle_spectrum", "Active absorption at the paddle, irregular waves", lines,
+              results)
 
 
 # --------------------------------------------------------------------------- long run
@@ -553,7 +676,16 @@ def main(argv=None):
                     metavar="KEY.PATH=VALUE",
                     help="a case override for every run, before the study's own (repeatable): "
                          "the wave configuration to measure with")
+    ap.add_argument("--periods", type=lambda v: [float(p) for p in v.split(",")], default=None,
+                    help="paddle: the regular periods (s), comma-separated (default the case's)")
+    ap.add_argument("--tunings", type=lambda v: v.split(","),
+                    default=["none", "shallow/lowpass", "design/design"],
+                    help=f"paddle: the absorption tunings, comma-separated, from "
+                         f"{', '.join(TUNINGS)} (default none,shallow/lowpass,design/design)")
     args = ap.parse_args(argv)
+    if any(t not in TUNINGS for t in args.tunings):
+        print(f"flume_lab: error: --tunings: choose from {', '.join(TUNINGS)}", file=sys.stderr)
+        return 2
     studies = list(STUDIES) if args.studies == ["all"] else args.studies
     bad = [s for s in studies if s not in STUDIES]
     if bad:
@@ -565,6 +697,7 @@ def main(argv=None):
                                                                   else sys.argv[1:]))
     funcs = {"irregular": study_irregular, "second-order": study_second_order,
              "damping": study_damping, "beach": study_beach, "paddle": study_paddle,
+             "paddle-spectrum": study_paddle_spectrum,
              "long": study_long}
     try:
         for s in studies:

@@ -282,7 +282,8 @@ def _absorber_lines(case, scene, signal_):
     absorber = absorber_for(case, scene, signal_)
     if absorber is not None:
         lines.append(f"active absorption: probe {absorber.probe_x:.3g} m ahead of the paddle, "
-                     f"low-pass {absorber.filter_time:.3g} s, drift time {absorber.drift_time:.3g}"
+                     f"low-pass {absorber.filter_time:.3g} s, gain {absorber.gain:.3g} 1/s, "
+                     f"delay {absorber.delay:.3g} s, drift time {absorber.drift_time:.3g}"
                      f" s, largest offset from the target {absorber.max_offset:.3g} m")
     extent = damping_extent(case)
     if extent is not None:

@@ -654,6 +654,11 @@ def _check_absorbers(case: Case, errors: list[str]) -> None:
         elif ab.drift_time is None and design_period(case) is None:
             errors.append(f"absorption.drift_time: required with signal = {wm.signal!r} (it "
                           "states no period to default it from)")
+        elif (ab.period is None and design_period(case) is None
+              and "design" in (ab.gain, ab.phase)):
+            errors.append(f"absorption.period: required with signal = {wm.signal!r} and gain or "
+                          "phase = 'design' (it states no period to tune them to); or set both "
+                          "gain = 'shallow' and phase = 'lowpass'")
         elif ab.probe_x is not None:
             end = flume_extent(case)[1]
             if wm.x0 + ab.probe_x >= end:

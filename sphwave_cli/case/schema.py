@@ -332,9 +332,23 @@ class Absorption:
                                        "longest segment period), required for a series signal",
                                        "s", gt=0.0)
     max_offset: Optional[float] = spec(None, "largest distance the correction may take the "
-                                       "paddle from its target displacement; default the "
-                                       "target's largest displacement (fully absorbing a fully "
-                                       "reflected wave needs about that)", "m", gt=0.0)
+                                       "paddle from its target displacement; default twice "
+                                       "the target's largest displacement (fully absorbing a "
+                                       "fully reflected wave needs one)", "m", gt=0.0)
+    gain: str = spec("design", "gain from the measured error to the paddle's velocity: "
+                     "'design', the piston's transfer omega / T(kd) at the design period with the "
+                     "filters' loss there made up (exact at that period); 'shallow', sqrt(g/d) "
+                     "(long-wave theory, too high by 14 % at kd = 1.1)", "",
+                     choices=("design", "shallow"))
+    phase: str = spec("design", "how the error measured at the probe is timed to the wave's "
+                      "arrival at the face: 'design', delayed so that with the filters it lags "
+                      "by the probe's distance over the phase speed at the design period; "
+                      "'lowpass', the low-pass's own lag alone (short of the travel time)", "",
+                      choices=("design", "lowpass"))
+    period: Optional[float] = spec(None, "the period that gain = 'design' and phase = 'design' "
+                                   "are tuned to; default the design period (the regular "
+                                   "period, the spectrum's tp, the longest segment period), "
+                                   "required for a series signal with either", "s", gt=0.0)
 
 
 @dataclass(frozen=True)

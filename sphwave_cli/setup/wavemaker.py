@@ -187,11 +187,20 @@ def paddle_travel(case, signal) -> tuple[float, float]:
     return travel
 
 
+OFFSET_EXCURSIONS = 2.0  # default absorption.max_offset, in target excursions
+
+
 def max_offset(case, target) -> float:
     """The largest ``|X - X_T|`` active absorption may reach: ``absorption.max_offset``, by
-    default the target's largest displacement (``target_excursion``)."""
+    default twice the target's largest displacement (``target_excursion``). Absorbing a wave
+    that comes back whole takes the target's own excursion (the paddle makes it again, in
+    antiphase); at one excursion the limit clipped the correction's crests in the paddle
+    flume (bench/flume_paddle.md), so the default leaves as much again for the drift and the
+    transients."""
     ab = case.absorption
-    return ab.max_offset if ab.max_offset is not None else target_excursion(case, target)
+    if ab.max_offset is not None:
+        return ab.max_offset
+    return OFFSET_EXCURSIONS * target_excursion(case, target)
 
 
 def target_excursion(case, target) -> float:

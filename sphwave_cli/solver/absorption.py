@@ -9,7 +9,7 @@ DualSPHysics does),
 .. math::
 
     U(t) = u_T(t) + \Delta U, \qquad
-    \Delta U = -\sqrt{g/d}\;\mathrm{HP}_2\big[\mathrm{LP}(\eta_M - \eta_T)\big]
+    \Delta U = -G\;\mathrm{D}_\delta\,\mathrm{HP}_2\big[\mathrm{LP}(\eta_M - \eta_T)\big]
                - \frac{X - X_T}{\tau_d},
 
 * ``eta_M`` the surface on a vertical line ``probe_x`` ahead of the paddle's moving face
@@ -25,16 +25,22 @@ DualSPHysics does),
   that near the paddle largely cancels the bound one (in the long-wave limit they cancel at
   the face), so there the target is the linear wave alone: with the bound harmonic in it the
   coarse flume's paddle (dx = d/10) put a 4 mm second harmonic into its own motion;
-* ``-sqrt(g/d) (eta_M - eta_T)``: linear shallow-water theory. A wave ``eta_R`` travelling
-  toward the paddle carries the velocity ``-sqrt(g/d) eta_R``; a paddle that moves with it
-  lets it through. (A first-order derivation: with ``Delta U = -alpha sqrt(g/d)(eta_M -
-  eta_T)`` the paddle sends back ``(1 - alpha) / (1 + alpha)`` of what reaches it; in
-  intermediate depth the shallow-water gain is short by ``omega / (T(kd) sqrt(g/d))``,
-  0.87 for kd = 1.11, which leaves about 7 % reflected.)
+* ``G``, the gain: a wave ``eta_R`` travelling toward the paddle is let through by a face
+  that moves at ``omega / T(kd)`` times it (``T`` the piston's stroke-to-height transfer).
+  ``absorption.gain = 'design'`` (the default) takes it at the design period, divided by the
+  filters' amplitude there; ``'shallow'`` is long-wave theory, ``sqrt(g/d)``, which is
+  ``omega / T`` only as kd -> 0 (1.14 times it at kd = 1.11). ``controller_tuning``;
 * ``LP``: a first-order low-pass of time constant ``probe_x / sqrt(g d)``, the time a long
-  wave takes from the probe to the face. It takes the particle noise off the measurement and
-  delays it by that travel time, as the wave that reached the probe reaches the paddle (at low
-  frequency a first-order filter is a pure delay of its time constant);
+  wave takes from the probe to the face: it takes the particle noise off the measurement and
+  lags it (at low frequency a first-order filter is a delay of its time constant);
+* ``D_delta``: a delay, so that the wave seen at the probe acts when it reaches the face,
+  ``k probe_x`` later in phase. The low-pass alone lags less (``atan(omega tau_f)`` against
+  ``k probe_x``: 37 against 51 degrees in the coarse flume, dx = d/10, T = 1.5 s), and its
+  amplitude there is 0.8. ``absorption.phase = 'design'`` (the default) makes up the
+  difference at the design period; ``'lowpass'`` has no delay. Linear theory of the loop
+  (``predicted_reflection``) gives the paddle's reflection coefficient at any frequency: 18 %
+  in that coarse flume with 'shallow' and 'lowpass', measured 30 % (bench/flume_paddle.md has
+  the measurements of each ingredient); 0 at the design period with both 'design';
 * ``HP``: a second-order high-pass (two first-order ones in cascade) of time constant
   ``tau_d``: neither the probe's steady bias nor a bias that grows steadily makes the paddle
   wander (a first-order high-pass passes a ramp as the constant ``slope * tau_d``, and the
@@ -50,13 +56,15 @@ DualSPHysics does),
 The correction is computed once per step from the state at its start and held over the step;
 the paddle's position is its target plus the accumulated correction ``X - X_T``, which is the
 simulation's ``paddle_x`` minus the target, so the only state of its own is the two filters
-and the held correction: ``state()`` / ``load_state()`` put them in the checkpoint, and a
+the held correction and the delay's history: ``state()`` / ``load_state()`` put them in the
+checkpoint, and a
 resumed run takes the same steps bit for bit (the target is made in fixed blocks,
 independent of the run's end time).
 """
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
@@ -111,9 +119,13 @@ class Absorber:
     scan_bottom: float
     ds: float
     bound: tuple | None = None  # regular wave: (a_2, omega, phase, k, ramp_time)
+    gain: float | None = None  # error -> velocity (1/s); None: sqrt(g/d)
+    delay: float = 0.0  # the error's delay after the filters (s)
 
     def __post_init__(self):
-        self.gain = math.sqrt(self.g / self.depth)
+        if self.gain is None:
+            self.gain = math.sqrt(self.g / self.depth)
+        self.history = deque()  # (t, high-passed error) over the last ``delay``
         self.low = 0.0  # LP(eta_M - eta_T)
         self.mean = 0.0  # the first high-pass's running mean of LP
         self.mean2 = 0.0  # the second's running mean of the first's output
@@ -154,10 +166,28 @@ class Absorber:
                 self.low += (1.0 - math.exp(-dt_since / self.filter_time)) * (error - self.low)
                 self.mean += slow * (self.low - self.mean)
                 self.mean2 += slow * (self.low - self.mean - self.mean2)
-        du = -self.gain * (self.low - self.mean - self.mean2) - offset / self.drift_time
+        du = -self.gain * self.delayed(t, self.low - self.mean - self.mean2) \
+            - offset / self.drift_time
         if abs(offset) >= self.max_offset and du * offset > 0.0:
             du = 0.0  # at the limit the correction may only pull back
         return du
+
+    def delayed(self, t, value):
+        """``value`` (the filtered error at t) as it was ``delay`` ago: linear interpolation in
+        the history of the measurements (once per step), 0 before the first. Without a delay,
+        ``value`` itself."""
+        if self.delay <= 0.0:
+            return value
+        history = self.history
+        history.append((t, value))
+        s = t - self.delay
+        while len(history) > 1 and history[1][0] <= s:
+            history.popleft()
+        (t0, v0) = history[0]
+        if s < t0:
+            return 0.0
+        (t1, v1) = history[1]
+        return v0 + (v1 - v0) * (s - t0) / (t1 - t0)
 
     def motion(self, sim, t_new):
         """(displacement step from ``sim.paddle_x``, velocity at ``t_new``) for the step from
@@ -201,13 +231,17 @@ class Absorber:
 
     def state(self) -> dict:
         """The controller's own state, for the checkpoint (``absorber_`` keys)."""
-        return {f"absorber_{k}": np.array(float(getattr(self, k))) for k in self.STATE}
+        state = {f"absorber_{k}": np.array(float(getattr(self, k))) for k in self.STATE}
+        state["absorber_history"] = np.array(self.history, dtype=float).reshape(-1, 2)
+        return state
 
     def load_state(self, state) -> None:
         for k in self.STATE:
             value = float(state[f"absorber_{k}"])
             setattr(self, k, bool(value) if k == "started" else int(value) if k == "missed"
                     else value)
+        history = state["absorber_history"] if "absorber_history" in state else ()
+        self.history = deque((float(t), float(v)) for t, v in history)
 
 
 def absorber_for(case, scene, target):
@@ -228,6 +262,10 @@ def absorber_for(case, scene, target):
     distances = (0.5 * probe_x, probe_x, 1.5 * probe_x)
     predictor = LinearPrediction(target, depth, distances, g=g)
     level = scene.derived.still_water_level
+    filter_time = probe_x / math.sqrt(g * depth)
+    period = ab.period if ab.period is not None else design_period(case)
+    gain, delay = controller_tuning(ab.gain, ab.phase, period, depth, g, probe_x, filter_time,
+                                    drift)
     bound = None
     if isinstance(target, RegularSignal) and target.order == 2:
         first = target.linear_part()
@@ -237,11 +275,62 @@ def absorber_for(case, scene, target):
                  first.ramp_time)
     return Absorber(target=target, predictor=predictor, probe_distances=distances,
                     probe_x=probe_x, x_rest=case.wavemaker.x0, depth=depth, g=g,
-                    still_level=level, filter_time=probe_x / math.sqrt(g * depth),
+                    still_level=level, filter_time=filter_time,
                     drift_time=drift, max_offset=max_offset(case, target),
                     scan_top=level + SCAN_DEPTH_FRACTION * depth,
                     scan_bottom=max(level - SCAN_DEPTH_FRACTION * depth, scene.bed_y),
-                    ds=0.25 * scene.derived.dx, bound=bound)
+                    ds=0.25 * scene.derived.dx, bound=bound, gain=gain, delay=delay)
+
+
+def filters_response(omega, filter_time, drift_time) -> complex:
+    """The filters' steady response at omega: one first-order low-pass (``filter_time``) and
+    two first-order high-passes (``drift_time``) in cascade."""
+    high = 1j * omega * drift_time / (1.0 + 1j * omega * drift_time)
+    return high * high / (1.0 + 1j * omega * filter_time)
+
+
+def controller_tuning(gain_mode, phase_mode, period, depth, g, probe_x, filter_time,
+                      drift_time):
+    """(gain in 1/s, delay in s) of the correction, from ``absorption.gain`` and ``.phase``.
+
+    A wave coming back, ``a e^{i omega t}`` at the face, is seen at the probe ``probe_x`` ahead
+    of it ``k probe_x`` earlier in phase; to let it through, the face must move at
+    ``omega / T(kd)`` times it (``theory.piston_transfer``: the stroke-to-height ratio of a
+    piston's progressive wave). 'design' makes both exact at ``period``: the gain divides by
+    the filters' amplitude there, and the delay makes up the phase the filters' own lag leaves
+    short of ``k probe_x`` (never negative: the low-pass lags by less than the travel time,
+    ``filter_time`` being the travel time of the long wave, which is faster). 'shallow' and
+    'lowpass' are long-wave theory: the gain sqrt(g/d), no delay."""
+    from sphwave_cli.wavemaker.theory import piston_transfer, wavenumber
+
+    if gain_mode == "shallow" and phase_mode == "lowpass":
+        return math.sqrt(g / depth), 0.0
+    omega = 2.0 * math.pi / period
+    k = wavenumber(omega, depth, g)
+    response = filters_response(omega, filter_time, drift_time)
+    gain = (omega / piston_transfer(k * depth) / abs(response) if gain_mode == "design"
+            else math.sqrt(g / depth))
+    delay = (max(k * probe_x + math.atan2(response.imag, response.real), 0.0) / omega
+             if phase_mode == "design" else 0.0)
+    return gain, delay
+
+
+def predicted_reflection(omega, gain, delay, depth, g, probe_x, filter_time, drift_time):
+    """The fraction of a wave coming back that the controlled paddle sends back, by linear
+    theory (the far field: no evanescent modes, the probe's distance fixed). With the correction
+    ``Delta U = -G F(omega) e^{-i omega delay} eta_M`` and ``eta_M = a (e^{ikp} + R e^{-ikp})``
+    at the probe, and the face sending back the whole wave plus what its velocity radiates,
+    ``R a = a + Delta U T(kd) / omega``:
+
+    ``R = (1 - z e^{ikp}) / (1 + z e^{-ikp})``, ``z = G F e^{-i omega delay} T(kd) / omega``."""
+    from sphwave_cli.wavemaker.theory import piston_transfer, wavenumber
+
+    k = wavenumber(omega, depth, g)
+    z = (gain * filters_response(omega, filter_time, drift_time)
+         * complex(math.cos(omega * delay), -math.sin(omega * delay))
+         * piston_transfer(k * depth) / omega)
+    phase = complex(math.cos(k * probe_x), math.sin(k * probe_x))
+    return abs((1.0 - z * phase) / (1.0 + z * phase.conjugate()))
 
 
 def probe_distance(case, scene) -> float:

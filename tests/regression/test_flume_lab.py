@@ -225,6 +225,21 @@ def test_absorption_without_a_wavemaker(tmp_path):
     _one_line(res, DAMBREAK, "damping.length: required here (the case has no [wavemaker]")
 
 
+def test_design_tuning_needs_a_period(tmp_path):
+    """A series signal states no period: the 'design' gain and delay need absorption.period
+    (one line, exit 2); with it, or with the long-wave tuning, the case checks."""
+    motion = tmp_path / "motion.csv"
+    motion.write_text("time,x\n0,0\n1,0.01\n2,0\n3,-0.01\n4,0\n")
+    series = ["--set", 'wavemaker.signal="series"', "--set", f'wavemaker.file="{motion}"']
+    res = run_cli("check", REGULAR, *series, "--set", "absorption={drift_time=5.0}")
+    _one_line(res, REGULAR, "absorption.period: required with signal = 'series' and gain or "
+                            "phase = 'design'")
+    for table in ("{drift_time=5.0, period=1.5}",
+                  "{drift_time=5.0, gain='shallow', phase='lowpass'}"):
+        res = run_cli("check", REGULAR, *series, "--set", f"absorption={table}")
+        assert res.returncode == 0, res.stderr
+
+
 def test_prediction_outside_the_flume():
     res = run_cli("motion", REGULAR, "--predict", "--at", "1.5,12")
     _one_line(res, REGULAR, "--at: the point x = 12 m is outside the flume")

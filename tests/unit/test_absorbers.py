@@ -148,3 +148,86 @@ def test_target_elevation_interpolates_in_distance_and_adds_the_bound_harmonic()
     bound = make_absorber(bound=(0.007, 2.0, 0.3, 2.2, 0.0))
     assert bound.target_elevation(t, 0.1) - ab.target_elevation(t, 0.1) == pytest.approx(
         0.007 * math.cos(2 * (2.0 * t + 0.3 - 2.2 * 0.1)), abs=1e-15)
+
+
+# ----------------------------------------------------------------------------- the loop's tuning
+
+def _loop_reflection(ab, period, probe, cycles=40):
+    """The controller in a linear flume of its own, no SPH: a wave ``cos(omega t)`` comes back
+    to the face; the face sends back the whole of it plus what its correction radiates,
+    ``eta_out(0, t) = eta_in(0, t) + (T(kd) / omega) Delta U(t)`` (a piston's progressive wave,
+    in phase with its velocity); the probe sees ``eta_in`` ``probe / c`` early and
+    ``eta_out`` ``probe / c`` late. Returns |eta_out| over the last 10 periods (least
+    squares), the paddle's reflection coefficient."""
+    from sphwave_cli.wavemaker.theory import piston_transfer, wavenumber
+
+    w = 2 * math.pi / period
+    k = wavenumber(w, D, G)
+    transfer, travel, dt = piston_transfer(k * D), probe / (w / k), 2e-4
+    t = np.arange(0.0, cycles * period, dt)
+    out = np.zeros(len(t))
+    lag = travel / dt
+    for i, ti in enumerate(t):
+        j = i - lag  # eta_out at the face, probe / c ago (0 before the start)
+        j0 = math.floor(j)
+        late = 0.0 if j0 < 0 else out[j0] + (j - j0) * (out[j0 + 1] - out[j0]) if j0 + 1 < i \
+            else out[j0]
+        du = ab.correction(ti, math.cos(w * (ti + travel)) + late, 0.0, 0.0, dt if i else 0.0)
+        out[i] = math.cos(w * ti) + transfer / w * du
+    last = t > (cycles - 10) * period
+    basis = np.column_stack([np.cos(w * t[last]), np.sin(w * t[last])])
+    coef, *_ = np.linalg.lstsq(basis, out[last], rcond=None)
+    return float(np.hypot(*coef))
+
+
+@pytest.mark.parametrize("probe", [0.2, 0.4])
+def test_design_tuning_lets_a_returning_wave_through_and_the_linear_theory_holds(probe):
+    """At the design period the 'design' gain and delay absorb a returning wave in the loop
+    (< 1 %), where long-wave theory sends back 7 % with the probe at 0.4 d and 20 % at 0.8 d
+    (kd = 1.11, T = 1.5 s): the low-pass lags 37 degrees where the travel takes 51 (0.8 d).
+    ``predicted_reflection`` (frequency domain) matches the loop run in time for every
+    combination of the two switches, within 0.005."""
+    from sphwave_cli.solver.absorption import controller_tuning, predicted_reflection
+
+    period = 1.5
+    tau_f, tau_d = probe / math.sqrt(G * D), 10 * period
+    found = {}
+    for gain, phase in (("shallow", "lowpass"), ("design", "lowpass"), ("shallow", "design"),
+                        ("design", "design")):
+        g_, delay = controller_tuning(gain, phase, period, D, G, probe, tau_f, tau_d)
+        ab = make_absorber(probe_x=probe, filter_time=tau_f, drift_time=tau_d, gain=g_,
+                           delay=delay, max_offset=1.0)
+        found[gain, phase] = r = _loop_reflection(ab, period, probe)
+        assert r == pytest.approx(predicted_reflection(2 * math.pi / period, g_, delay, D, G,
+                                                       probe, tau_f, tau_d), abs=5e-3)
+    assert found["design", "design"] < 0.01
+    assert found["shallow", "lowpass"] == pytest.approx(0.072 if probe == 0.2 else 0.197,
+                                                        abs=0.01)
+
+
+def test_the_shallow_lowpass_tuning_is_long_wave_theory_and_the_delay_never_negative():
+    """'shallow' + 'lowpass' is sqrt(g/d) with no delay (the controller before the tuning);
+    in shallow water the design gain tends to sqrt(g/d) and the delay to the travel time
+    probe / sqrt(g d) less the low-pass's own lag, which is positive at every period."""
+    from sphwave_cli.solver.absorption import controller_tuning
+
+    assert controller_tuning("shallow", "lowpass", None, D, G, 0.2, 0.09, 15.0) == \
+        (math.sqrt(G / D), 0.0)
+    gain, delay = controller_tuning("design", "design", 200.0, D, G, 0.2, 1e-6, 1e9)
+    assert gain == pytest.approx(math.sqrt(G / D), rel=1e-4)
+    assert delay == pytest.approx(0.2 / math.sqrt(G * D), rel=1e-3)
+    for period in (0.6, 1.0, 1.5, 3.0, 10.0):
+        assert controller_tuning("shallow", "design", period, D, G, 0.2,
+                                 0.2 / math.sqrt(G * D), 10 * period)[1] > 0.0
+
+
+def test_the_delay_history_round_trips_through_the_checkpoint():
+    """A resumed controller with a delay gives the same corrections as one that ran on."""
+    ab = make_absorber(delay=0.03)
+    for i in range(200):
+        ab.correction(i * 1e-3, 0.01 * math.sin(i / 9), 0.0, 0.0, 1e-3 if i else 0.0)
+    other = make_absorber(delay=0.03)
+    other.load_state(ab.state())
+    for i in range(200, 260):
+        args = (i * 1e-3, 0.01 * math.sin(i / 9), 0.0, 0.0, 1e-3)
+        assert other.correction(*args) == ab.correction(*args)
