@@ -4,12 +4,24 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
-import pytest
-
 ROOT = Path(__file__).resolve().parents[1]
 CASES = ROOT / "cases"
 SHARED = ROOT.parent / "shared"
+
+# pytest-xdist runs the tests in several worker processes (pyproject.toml's addopts). Numba's
+# cache is not safe to fill from two processes at once (parallel=True functions can load
+# another process's half-made entry and crash: numba issue #4807), so each worker, and the CLI
+# runs it starts, compiles into a cache folder of its own: under NUMBA_CACHE_DIR when that is
+# set, else under the repository's .numba_cache/. Numba reads the variable when it is first
+# imported, which is after this module (nothing above imports it).
+_WORKER = os.environ.get("PYTEST_XDIST_WORKER")
+if _WORKER:
+    _base = Path(os.environ.get("NUMBA_CACHE_DIR") or ROOT / ".numba_cache")
+    os.environ["NUMBA_CACHE_DIR"] = str(_base / f"xdist-{_WORKER}")
+    assert "numba" not in sys.modules, "numba was imported before the worker's cache was set"
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
 
 
 # Subcommands that only read and check a case (no time loop, no signal handlers, no threads):
