@@ -531,7 +531,7 @@ def study_paddle_spectrum(lab):
     from sphwave_cli.solver.absorption import absorber_for, predicted_reflection
     from sphwave_cli.wavemaker.theory import group_speed
 
-    width = 6.0 if lab.args.coarse else 11.5
+    width = 6.0  # a continuous sea needs no long flume: the window opens at the first return
     gauges = [1.0, 1.28, 1.75]
     shipped = regular_theory(load_case(REGULAR, lab.sets([])))
     tp = shipped.period
@@ -547,7 +547,7 @@ def study_paddle_spectrum(lab):
     band = (0.7 * fp, 1.5 * fp)
     slowest = group_speed(2.0 * math.pi * band[1], depth, g)
     t_from = case.wavemaker.ramp_time + (2 * width + max(gauges)) / slowest + tp
-    t_to = t_from + (30.0 if lab.args.coarse else 40.0)
+    t_to = t_from + 25.0  # 0.04 Hz bins, about 13 in the band
     runs = {"generated": base + ["damping={}"]}
     for label in lab.args.tunings:
         if label != "none":

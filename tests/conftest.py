@@ -14,10 +14,15 @@ SHARED = ROOT.parent / "shared"
 # runs it starts, compiles into a cache folder of its own: under NUMBA_CACHE_DIR when that is
 # set, else under the repository's .numba_cache/. Numba reads the variable when it is first
 # imported, which is after this module (nothing above imports it).
+# The workers share the cores: numba's OpenMP threads, which spin-wait between parallel
+# regions, are told to sleep instead, so that one worker's idle threads do not take the core
+# another worker compiles on (the variable is read when libgomp loads, at the first parallel
+# call).
 _WORKER = os.environ.get("PYTEST_XDIST_WORKER")
 if _WORKER:
     _base = Path(os.environ.get("NUMBA_CACHE_DIR") or ROOT / ".numba_cache")
     os.environ["NUMBA_CACHE_DIR"] = str(_base / f"xdist-{_WORKER}")
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
     assert "numba" not in sys.modules, "numba was imported before the worker's cache was set"
 
 import numpy as np  # noqa: E402
