@@ -33,9 +33,9 @@ runs' cost) and PNG pictures. The studies:
     The regular wave reflected off a vertical far wall, no damping zone, with and without
     active absorption: what the paddle sends back over what reaches it, from three gauges near
     the paddle (the rightward wave once the reflection is back, less the generated wave
-    measured before it came back, over the leftward wave), at each of ``--periods`` (the stroke
-    set for the case's steepness) and each of ``--tunings`` (``none``, or the absorption's
-    ``gain/phase``), beside the control loop's linear theory.
+    measured before it came back, over the leftward wave), at each of ``--periods`` (the case's
+    wave height, or its steepness where that is lower) and each of ``--tunings`` (``none``, or
+    the absorption's ``gain/phase``), beside the control loop's linear theory.
 ``paddle-spectrum``
     The same flume with a JONSWAP sea (tp the case's period): a run that absorbs at the far end
     (the generated wave) and, per tuning, one against the bare wall; what the paddle sends back
@@ -421,8 +421,8 @@ TUNINGS = {"none": [], "shallow/lowpass": ["absorption={gain='shallow', phase='l
 def study_paddle(lab):
     """Early window: the generated wave alone; late window: generated + what the paddle sends
     back of the wall's reflection, against that reflection. At each of ``--periods`` (the
-    stroke set for the case's wave steepness H/L) and each of ``--tunings`` (``none``: no
-    absorption; ``GAIN/PHASE``: absorption.gain and .phase)."""
+    case's height, or its steepness H/L where that is lower) and each of ``--tunings``
+    (``none``: no absorption; ``GAIN/PHASE``: absorption.gain and .phase)."""
     from sphwave_cli.setup.geometry import build_scene
     from sphwave_cli.solver.absorption import absorber_for, predicted_reflection
 
@@ -440,7 +440,9 @@ def study_paddle(lab):
     for period in periods:
         sets = base + [f"wavemaker.period={period!r}"]
         probe = regular_theory(load_case(REGULAR, lab.sets(sets)))
-        stroke = steepness * probe.wavelength / (probe.height / probe.stroke)
+        # the case's height, or its steepness where that is lower (shorter waves)
+        height = min(shipped.height, steepness * probe.wavelength)
+        stroke = height / (probe.height / probe.stroke)
         sets.append(f"wavemaker.stroke={stroke:.5g}")
         for label in lab.args.tunings:
             extra = TUNINGS[label]
@@ -492,7 +494,8 @@ def study_paddle(lab):
             results[name] = row
     lines += ["", f"Three gauges near the paddle (x = {', '.join(f'{v:g}' for v in gauges)} m), "
               f"a vertical wall at {width:g} m, no damping zone; at each period the stroke gives "
-              f"the case's steepness H/L = {steepness:.4f}. The rightward wave over the early "
+              f"the case's height H = {shipped.height:.4g} m, or its steepness H/L = "
+              f"{steepness:.4f} where that is lower. The rightward wave over the early "
               "window (before the wall's reflection is back) is the generated one; over the late "
               "window (the wall's reflection has reached the paddle and what the paddle sent "
               "back of it has reached the gauges, before the wall's second reflection) the "
