@@ -659,11 +659,12 @@ def _check_absorbers(case: Case, errors: list[str]) -> None:
             errors.append(f"absorption.period: required with signal = {wm.signal!r} and gain or "
                           "phase = 'design' (it states no period to tune them to); or set both "
                           "gain = 'shallow' and phase = 'lowpass'")
-        elif ab.probe_x is not None:
-            end = flume_extent(case)[1]
-            if wm.x0 + ab.probe_x >= end:
-                errors.append(f"absorption.probe_x: the probe at {ab.probe_x:g} m ahead of the "
-                              f"paddle is beyond the far end of the flume x = {end:g} m")
+        elif ab.probe_x is not None and wm.x0 + ab.probe_x >= flume_extent(case)[1]:
+            errors.append(f"absorption.probe_x: the probe at {ab.probe_x:g} m ahead of the "
+                          f"paddle is beyond the far end of the flume x = "
+                          f"{flume_extent(case)[1]:g} m")
+        else:
+            _check_probe_phase(case, errors)
     if case.damping is not None:
         zone = case.damping
         if zone.length is None and design_wavelength(case) is None:
@@ -681,6 +682,35 @@ def _check_absorbers(case: Case, errors: list[str]) -> None:
         elif not (start <= x0 and x0 + length <= end + 1e-9 * max(abs(end), 1.0)):
             errors.append(f"damping.x0: the zone [{x0:.4g}, {x0 + length:.4g}] m must lie "
                           f"inside the flume [{start:g}, {end:g}] m")
+
+
+PROBE_PHASE_LIMIT = math.pi / 3  # k probe_x at the design period, with phase = 'design'
+
+
+def _check_probe_phase(case: Case, errors: list[str]) -> None:
+    """With phase = 'design' the probe must stand within k probe_x <= pi/3 of the face for the
+    design wave: the correction's own wave reaches the probe k probe_x after it leaves the
+    face, and where that is a quarter period (pi/2) the loop feeds itself in antiphase and
+    rings (the coarse paddle flume at T = 1 s, k probe_x = 1.66, sent back 15 times what came;
+    solver/absorption.py's ``predicted_reflection``)."""
+    from sphwave_cli.case.derived import absorption_probe_x
+    from sphwave_cli.wavemaker.theory import wavenumber
+
+    ab = case.absorption
+    period = ab.period if ab.period is not None else design_period(case)
+    if ab.phase != "design" or period is None:
+        return
+    derived = Derived.from_case(case)
+    probe = absorption_probe_x(case, derived)
+    kp = wavenumber(2.0 * math.pi / period, derived.paddle_depth, derived.g) * probe
+    if kp <= PROBE_PHASE_LIMIT:
+        return
+    default = "" if ab.probe_x is not None else " (the default, max(d/5, 4 h))"
+    errors.append(f"absorption.probe_x: the probe {probe:.3g} m{default} ahead of the paddle is "
+                  f"k probe_x = {kp:.2f} rad out for the design period {period:g} s, more than "
+                  f"pi/3 = {PROBE_PHASE_LIMIT:.2f} with phase = 'design' (the correction's own "
+                  "wave comes back to the probe out of phase and the loop rings): give a smaller "
+                  "probe_x, a finer particles.dx, or phase = 'lowpass'")
 
 
 def _check_absorber_placement(case: Case, errors: list[str], source: str = "<case>") -> None:

@@ -111,6 +111,21 @@ def design_period(case: Case):
     return None
 
 
+PROBE_DEPTH_FRACTION = 0.2  # default absorption.probe_x = max(d / 5, 4 h)
+PROBE_H = 4.0
+
+
+def absorption_probe_x(case: Case, derived: "Derived") -> float:
+    """``absorption.probe_x``, by default ``max(d / 5, 4 h)``: close to the paddle, so that the
+    evanescent near field is in the target and the wave's travel to the face is short, but 4 h
+    out, so that the probe's kernel does not reach into the paddle's particles (DualSPHysics
+    puts its AWAS gauge 4-10 h out)."""
+    ab = case.absorption
+    if ab.probe_x is not None:
+        return ab.probe_x
+    return max(PROBE_DEPTH_FRACTION * derived.paddle_depth, PROBE_H * derived.h)
+
+
 def design_wavelength(case: Case):
     """Linear-theory wavelength ``2 pi / k`` of ``design_period`` at the paddle's depth (None
     when there is no design period, or no gravity)."""

@@ -74,8 +74,6 @@ from sphwave_cli.setup.wavemaker import max_offset
 from sphwave_cli.sph.surface import surface_height
 from sphwave_cli.wavemaker.signals import ramp as _ramp
 
-PROBE_DEPTH_FRACTION = 0.2  # default probe_x = max(d / 5, 4 h)
-PROBE_H = 4.0
 DRIFT_PERIODS = 10.0  # default drift_time = 10 design periods
 SCAN_DEPTH_FRACTION = 0.6  # the probe line spans the still level +- 0.6 d
 
@@ -249,13 +247,13 @@ def absorber_for(case, scene, target):
     ab = case.absorption
     if ab is None or target is None:
         return None
-    from sphwave_cli.case.derived import design_period
+    from sphwave_cli.case.derived import absorption_probe_x, design_period
     from sphwave_cli.wavemaker.prediction import LinearPrediction
     from sphwave_cli.wavemaker.signals import RegularSignal
     from sphwave_cli.wavemaker.theory import piston_transfer, stokes_second_harmonic, wavenumber
 
     depth, g = scene.derived.paddle_depth, scene.derived.g
-    probe_x = probe_distance(case, scene)
+    probe_x = absorption_probe_x(case, scene.derived)
     drift = ab.drift_time if ab.drift_time is not None else DRIFT_PERIODS * design_period(case)
     # eta_T is interpolated between three fixed distances (independent of the run's end time,
     # so that a resumed run sees the same target); beyond them it is extrapolated
@@ -331,14 +329,3 @@ def predicted_reflection(omega, gain, delay, depth, g, probe_x, filter_time, dri
          * piston_transfer(k * depth) / omega)
     phase = complex(math.cos(k * probe_x), math.sin(k * probe_x))
     return abs((1.0 - z * phase) / (1.0 + z * phase.conjugate()))
-
-
-def probe_distance(case, scene) -> float:
-    """``absorption.probe_x``, by default ``max(d / 5, 4 h)``: close to the paddle, so that the
-    evanescent near field is in the target and the wave's travel to the face is short, but 4 h
-    out, so that the probe's kernel does not reach into the paddle's particles (DualSPHysics
-    puts its AWAS gauge 4-10 h out)."""
-    ab = case.absorption
-    if ab.probe_x is not None:
-        return ab.probe_x
-    return max(PROBE_DEPTH_FRACTION * scene.derived.paddle_depth, PROBE_H * scene.derived.h)

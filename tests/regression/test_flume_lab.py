@@ -193,6 +193,11 @@ def _one_line(res, path, expect):
     (["damping.length=12.0"], "damping.length: the zone (12 m) is longer than the flume (11.5 m"),
     (["damping.length=2.0", "damping.x0=10.5"], "damping.x0: the zone [10.5, 12.5] m must lie inside"),
     (["absorption.probe_x=20.0"], "absorption.probe_x: the probe at 20 m ahead of the paddle"),
+    # the default probe at dx = d/10 (4 h = 0.4 m) is k probe_x = 1.66 out for a 1 s wave: with
+    # phase = 'design' the loop rings (the coarse paddle flume sent back 15 times what came)
+    (["absorption={}", "particles.dx=0.05", "wavemaker.period=1.0"],
+     "absorption.probe_x: the probe 0.4 m (the default, max(d/5, 4 h)) ahead of the paddle is "
+     "k probe_x = 1.66 rad out for the design period 1 s, more than pi/3"),
     # issue 19: the probe over the dry part of the beach (waterline x = 11 m), and a damping
     # zone over the paddle's travel (its face moves over [-0.05, 0.05] m)
     (["absorption.probe_x=11.2"], "absorption.probe_x: the probe at 11.2 m ahead of the paddle "
