@@ -55,11 +55,17 @@ DualSPHysics does),
 
 The correction is computed once per step from the state at its start and held over the step;
 the paddle's position is its target plus the accumulated correction ``X - X_T``, which is the
-simulation's ``paddle_x`` minus the target, so the only state of its own is the two filters
-the held correction and the delay's history: ``state()`` / ``load_state()`` put them in the
-checkpoint, and a
-resumed run takes the same steps bit for bit (the target is made in fixed blocks,
-independent of the run's end time).
+simulation's ``paddle_x`` minus the target, so the only state of its own is the filters, the
+held correction and the delay's history: ``state()`` / ``load_state()`` put them in the
+checkpoint, and a resumed run takes the same steps bit for bit (the target is made in fixed
+blocks, independent of the run's end time).
+
+What no tuning of this loop avoids: the probe also sees the wave the correction itself makes,
+``k probe_x`` after it left the face. Where that is a quarter period the loop feeds itself in
+antiphase; for waves that short it sends back more than it receives (``predicted_reflection``
+up to 2-3 around 2.4 omega in the shipped regular flume, with either tuning). With phase =
+'design' a probe more than ``k probe_x = pi/3`` out for the design wave is refused
+(``case.checks``): there the loop rings at the design frequency itself.
 """
 from __future__ import annotations
 
