@@ -494,8 +494,9 @@ def run_tests(dest: Path, tests, threads, timeout, cache: Path):
                NUMBA_NUM_THREADS=str(threads), PYTHONDONTWRITEBYTECODE="1")
     junit = dest / "junit.xml"
     present = [t for t in tests if (dest / t.split("::")[0]).exists()]
+    # one process (-n 0): the copy's numba cache, warmed once, serves every mutation's run
     cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-m", "not slow",
-           f"--junitxml={junit}", *present]
+           "-n", "0", f"--junitxml={junit}", *present]
     t0 = time.time()
     try:
         proc = subprocess.run(cmd, cwd=dest, env=env, capture_output=True, text=True, timeout=timeout)

@@ -12,15 +12,17 @@ SHARED = ROOT.parent / "shared"
 # cache is not safe to fill from two processes at once (parallel=True functions can load
 # another process's half-made entry and crash: numba issue #4807), so each worker, and the CLI
 # runs it starts, compiles into a cache folder of its own: under NUMBA_CACHE_DIR when that is
-# set, else under the repository's .numba_cache/. Numba reads the variable when it is first
-# imported, which is after this module (nothing above imports it).
+# set, else under sphwave's default (sphwave_cli/_numba_cache.py, which then adds the source
+# tag). Numba reads the variable when it is first imported, which is after this module (nothing
+# above imports it).
 # The workers share the cores: numba's OpenMP threads, which spin-wait between parallel
 # regions, are told to sleep instead, so that one worker's idle threads do not take the core
 # another worker compiles on (the variable is read when libgomp loads, at the first parallel
 # call).
 _WORKER = os.environ.get("PYTEST_XDIST_WORKER")
 if _WORKER:
-    _base = Path(os.environ.get("NUMBA_CACHE_DIR") or ROOT / ".numba_cache")
+    _xdg = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    _base = Path(os.environ.get("NUMBA_CACHE_DIR") or Path(_xdg) / "sphwave" / "numba")
     os.environ["NUMBA_CACHE_DIR"] = str(_base / f"xdist-{_WORKER}")
     os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
     assert "numba" not in sys.modules, "numba was imported before the worker's cache was set"
