@@ -13,7 +13,9 @@ Each rung is a ``scripts/flume_lab.py irregular`` run whose statistics file sits
 Over the common window (the same for every gauge and every dx): Hs, its error against the
 second-order prediction, the correlation with it at the best lag and that lag. A rung not run
 yet is left out. With ``BENCH/paper_dx<dx>/`` (the same run with ``--set model=paper``), the
-paper's model beside the wave model at that dx.
+paper's model beside the wave model at that dx. Last, at the finest dx, the run's lag beside
+the one amplitude dispersion gives each segment of the paddle signal (its stream-function
+wave's phase speed in a closed flume against linear theory's).
 """
 from __future__ import annotations
 
@@ -65,6 +67,49 @@ def paper_rows(bench: Path, docs: list[dict]) -> list[str]:
     return out
 
 
+def dispersion_rows(doc: dict) -> list[str]:
+    """How early amplitude dispersion makes each segment's waves at each gauge: the
+    stream-function wave (``analysis.stream_function``, closed flume: zero mean volume flux) of
+    the segment's period and its linear height at the paddle (``2 A T(kd)``) runs at ``c_S``
+    where linear theory (and the second-order prediction, whose bound waves ride on linear
+    ones) has ``c_0``: at x it arrives ``x (1/c_0 - 1/c_S)`` early. Beside the measured lag."""
+    import math
+
+    from sphwave_cli.analysis.stream_function import stream_function_wave
+    from sphwave_cli.case import load_case
+    from sphwave_cli.case.derived import Derived
+    from sphwave_cli.wavemaker.theory import piston_transfer, wavenumber
+
+    case = load_case(ROOT / doc["case"] if not Path(doc["case"]).is_absolute() else doc["case"])
+    wm, derived = case.wavemaker, Derived.from_case(case)
+    if wm.signal != "segments" or wm.kind != "piston":
+        return []
+    rows = common(doc)
+    xs = [r["x_m"] for r in rows.values()]
+    depth, g = derived.paddle_depth, derived.g
+    out = ["", f"The lag against amplitude dispersion (dx = {doc['dx_m']} m, common window): a "
+           "steep wave runs faster than linear theory's, which both predictions use. Per "
+           "segment of the paddle signal, the stream-function wave of its period and linear "
+           "height in a closed flume (`sphwave_cli/analysis/stream_function.py`, Fenton; zero "
+           "mean volume flux), how early it reaches each gauge, `x (1/c_0 - 1/c_S)`; the last "
+           "row is the run's lag at the best correlation (negative: early).", "",
+           "| segment: omega (rad/s), H (m), c_S / c_0 - 1 | " +
+           " | ".join(f"x = {x:g} m" for x in xs) + " |", "|---|" + "---|" * len(xs)]
+    for amp, omega in zip(wm.amplitude, wm.omega):
+        k = wavenumber(omega, depth, g)
+        c0, height = omega / k, 2.0 * amp * piston_transfer(k * depth)
+        try:
+            wave = stream_function_wave(height, 2.0 * math.pi / omega, depth, g)
+        except (ImportError, ValueError) as exc:
+            out.append(f"| {omega:g}, {height:.3f} | {exc} |")
+            continue
+        out.append(f"| {omega:g}, {height:.3f}, {100 * (wave.c / c0 - 1):+.1f} % | " +
+                   " | ".join(f"{x * (1 / c0 - 1 / wave.c):.3f} s early" for x in xs) + " |")
+    out.append("| measured (the run against the second-order prediction) | " +
+               " | ".join(f"{r['lag_s_2']:+.3f} s" for r in rows.values()) + " |")
+    return out
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--bench", type=Path, default=ROOT / "bench" / "irregular_ladder")
@@ -108,6 +153,7 @@ def main(argv=None):
                              f"{100 * (ra['Hs_m'] - rb['Hs_m']) / rb['Hs_m']:+.1f} %")
             lines.append(f"| {g} | " + " | ".join(cells) + " |")
     lines += paper_rows(args.bench, docs)
+    lines += dispersion_rows(docs[-1])
     args.out.write_text("\n".join(lines) + "\n")
     print(f"wrote {args.out}")
 
