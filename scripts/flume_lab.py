@@ -643,10 +643,13 @@ def study_long(lab):
              "absorption at the paddle; over the last 30 s in 5 s windows: the mean water level "
              "and the zero-crossing H at each gauge. Spread = (max - min) over the windows, as "
              "% of the mean H.", "",
-             "| gauge x (m) | mean H (m) | H spread | mean level spread (% of H) |",
-             "|---|---|---|---|"]
+             "| gauge x (m) | mean H (m) | H per window (m) | H spread | mean level per window "
+             "(mm) | mean level spread (% of H) |",
+             "|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append(f"| {r['x_m']:g} | {r['H_mean_m']:.4f} | {r['H_spread_pct']:.1f} % | "
+        lines.append(f"| {r['x_m']:g} | {r['H_mean_m']:.4f} | "
+                     f"{' '.join(f'{h:.4f}' for h in r['H_m'])} | {r['H_spread_pct']:.1f} % | "
+                     f"{' '.join(f'{1000 * v:+.1f}' for v in r['levels_m'])} | "
                      f"{r['level_spread_pct_of_H']:.1f} % |")
     lines += ["", f"Paddle: its mean offset from the target displacement over the last 30 s "
               f"{1000 * drift['mean_offset_m']:+.1f} mm, the largest over the run "
