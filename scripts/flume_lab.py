@@ -525,10 +525,12 @@ def study_paddle(lab):
 def study_paddle_spectrum(lab):
     """The paddle's absorption of an irregular sea: a JONSWAP spectrum (tp = the case's period,
     Hs for the case's steepness) in the paddle flume. Run A: no absorption, a damping zone
-    before the far wall, so nothing comes back (the generated wave alone); runs B: the wall
-    bare, absorption on. Over one window after every band frequency's first return from the
-    paddle, per frequency bin (Mansard & Funke over three gauges): what the paddle sends back is
-    B's rightward wave less A's, against B's leftward wave; Kr the energy ratio over the band."""
+    before the far wall, so little comes back (A's rightward wave less its leftward one, which
+    its rigid paddle reflects whole, is the generated wave); runs B: the wall bare, absorption
+    on. Over one window after every band frequency's first return from the paddle, per
+    frequency bin (Mansard & Funke over three gauges): what the paddle sends back is B's
+    rightward wave less the generated one, against B's leftward wave; Kr the energy ratio over
+    the band."""
     from sphwave_cli.analysis.waves import reflection_analysis
     from sphwave_cli.setup.geometry import build_scene
     from sphwave_cli.solver.absorption import absorber_for, predicted_reflection
@@ -571,8 +573,10 @@ def study_paddle_spectrum(lab):
               f"window {t_from:.2f}-{t_to:.2f} s (from the first return from the paddle of the "
               f"band's slowest frequency), band {band[0]:.3f}-{band[1]:.3f} Hz (0.7-1.5 fp). "
               "What the paddle sends back, bin by bin: the rightward wave of the run with the "
-              "bare wall less that of the run that absorbs at the far end (the generated wave), "
-              "over the leftward wave; Kr = sqrt(sum |sent back|^2 / sum |leftward|^2). The "
+              "bare wall less the generated wave, over the leftward wave; Kr = sqrt(sum |sent "
+              "back|^2 / sum |leftward|^2). The generated wave is the rightward wave of the run "
+              "that absorbs at the far end less its leftward one (its rigid paddle sends back "
+              f"whole the {100 * gen.kr:.1f} % its damping zone returns). The "
               "linear theory column weights `predicted_reflection`^2 by the leftward energy per "
               "bin.", "",
               "| tuning | Hm0 incident, generated run (m) | leftward Hm0 (m) | paddle sends back "
@@ -580,7 +584,10 @@ def study_paddle_spectrum(lab):
     for label, ref in spectra.items():
         if label == "generated":
             continue
-        back = ref.incident - gen.incident
+        # the generated wave at the face: run A's rightward wave less what its rigid paddle
+        # (no absorption) sent back of the little its damping zone returned (a rigid face
+        # reflects it whole and in phase: the amplitudes are referred to x = 0, the face)
+        back = ref.incident - (gen.incident - gen.reflected)
         e_left = np.abs(ref.reflected) ** 2
         kr = float(math.sqrt(np.sum(np.abs(back) ** 2) / np.sum(e_left)))
         run_case = load_case(REGULAR, lab.sets(runs[label]))
@@ -597,6 +604,7 @@ def study_paddle_spectrum(lab):
                      f"{ref.reflected_height * math.sqrt(2.0):.4f} | **{100 * kr:.1f} %** | "
                      f"{100 * kr_theory:.1f} % |")
     results["window_s"], results["band_hz"] = [t_from, t_to], list(band)
+    results["generated"]["far_end_kr"] = gen.kr
     lab.write("paddle_spectrum", "Active absorption at the paddle, irregular waves", lines,
               results)
 
