@@ -621,7 +621,10 @@ def study_long(lab):
     theory = regular_theory(case)
     _, data = folder.gauge(ELEVATION)
     t = data[:, 0]
-    edges = np.arange(end - 30.0, end + 1e-9, 5.0)
+    # windows of whole periods (about 5 s): a mean over a fraction of a period more or less
+    # swings by up to H / (2 omega window), 3 mm here, which is not a drift
+    window = theory.period * max(1, round(5.0 / theory.period))
+    edges = end - 30.0 + window * np.arange(int(30.0 // window) + 1)
     from sphwave_cli.case.derived import damping_extent
 
     zone_start = damping_extent(case)[0]
@@ -636,7 +639,11 @@ def study_long(lab):
             levels.append(float(np.mean(data[inside, j + 1])))
             heights.append(w.height)
         heights = np.asarray(heights)
+        # the level's trend (m/s): a line through the windows' means (a line through the
+        # record itself takes a slope from the waves' phase at its ends)
+        slope = float(np.polyfit(0.5 * (edges[:-1] + edges[1:]), levels, 1)[0])
         rows.append({"x_m": x, "levels_m": levels, "H_m": heights.tolist(),
+                     "level_trend_mm_per_30s": 1000.0 * 30.0 * slope,
                      "H_mean_m": float(np.nanmean(heights)),
                      "H_spread_pct": float(100 * (np.nanmax(heights) - np.nanmin(heights))
                                            / np.nanmean(heights)),
@@ -648,17 +655,18 @@ def study_long(lab):
              "max_abs_offset_m": float(np.max(np.abs(pad[:, 1] - _target_x(folder, pad[:, 0]))))}
     lines = [run_line("long", shown, summary), "",
              "Regular wave, vertical far wall with the damping zone in front of it, active "
-             "absorption at the paddle; over the last 30 s in 5 s windows: the mean water level "
-             "and the zero-crossing H at each gauge. Spread = (max - min) over the windows, as "
-             "% of the mean H.", "",
+             f"absorption at the paddle; over the last 30 s in windows of {window:g} s (whole "
+             "periods): the mean water level and the zero-crossing H at each gauge. Spread = "
+             "(max - min) over the windows, as % of the mean H; the trend: a straight line "
+             "through the windows' mean levels, its rise over 30 s.", "",
              "| gauge x (m) | mean H (m) | H per window (m) | H spread | mean level per window "
-             "(mm) | mean level spread (% of H) |",
-             "|---|---|---|---|---|---|"]
+             "(mm) | mean level spread (% of H) | level trend (mm / 30 s) |",
+             "|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['x_m']:g} | {r['H_mean_m']:.4f} | "
                      f"{' '.join(f'{h:.4f}' for h in r['H_m'])} | {r['H_spread_pct']:.1f} % | "
                      f"{' '.join(f'{1000 * v:+.1f}' for v in r['levels_m'])} | "
-                     f"{r['level_spread_pct_of_H']:.1f} % |")
+                     f"{r['level_spread_pct_of_H']:.1f} % | {r['level_trend_mm_per_30s']:+.1f} |")
     lines += ["", f"Paddle: its mean offset from the target displacement over the last 30 s "
               f"{1000 * drift['mean_offset_m']:+.1f} mm, the largest over the run "
               f"{1000 * drift['max_abs_offset_m']:.1f} mm (theory: H = {theory.height:.4f} m)."]
