@@ -4,6 +4,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 CASES = ROOT / "cases"
 SHARED = ROOT.parent / "shared"
@@ -13,8 +16,7 @@ SHARED = ROOT.parent / "shared"
 # another process's half-made entry and crash: numba issue #4807), so each worker, and the CLI
 # runs it starts, compiles into a cache folder of its own: under NUMBA_CACHE_DIR when that is
 # set, else under sphwave's default (sphwave_cli/_numba_cache.py, which then adds the source
-# tag). Numba reads the variable when it is first imported, which is after this module (nothing
-# above imports it).
+# tag; it also updates numba's live configuration should numba have been imported first).
 # The workers share the cores: numba's OpenMP threads, which spin-wait between parallel
 # regions, are told to sleep instead, so that one worker's idle threads do not take the core
 # another worker compiles on (the variable is read when libgomp loads, at the first parallel
@@ -25,10 +27,6 @@ if _WORKER:
     _base = Path(os.environ.get("NUMBA_CACHE_DIR") or Path(_xdg) / "sphwave" / "numba")
     os.environ["NUMBA_CACHE_DIR"] = str(_base / f"xdist-{_WORKER}")
     os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
-    assert "numba" not in sys.modules, "numba was imported before the worker's cache was set"
-
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
 
 
 # Subcommands that only read and check a case (no time loop, no signal handlers, no threads):
