@@ -418,6 +418,20 @@ TUNINGS = {"none": [], "shallow/lowpass": ["absorption={gain='shallow', phase='l
            "design/design": ["absorption={gain='design', phase='design'}"]}
 
 
+PADDLE_GAUGES = [1.0, 1.28, 1.75]  # three gauges near the paddle, spaced for the split
+
+
+def paddle_flume(lab, width):
+    """The paddle studies' flume: the regular case with a vertical wall at ``width`` (no
+    beach) and the three gauges; at the coarse dx a shorter ramp, so that a 6 m flume leaves
+    two periods per window."""
+    sets = ["geometry.walls=[]", f"geometry.tank.width={width}",
+            f"geometry.blocks.0.width={width}", f"gauges.elevation_x={PADDLE_GAUGES}"]
+    if lab.args.coarse:
+        sets.append("wavemaker.ramp_time=1.5")
+    return sets
+
+
 def study_paddle(lab):
     """Early window: the generated wave alone; late window: generated + what the paddle sends
     back of the wall's reflection, against that reflection. At each of ``--periods`` (the
@@ -427,11 +441,8 @@ def study_paddle(lab):
     from sphwave_cli.solver.absorption import absorber_for, predicted_reflection
 
     width = 6.0 if lab.args.coarse else 11.5
-    gauges = [1.0, 1.28, 1.75]
-    base = ["geometry.walls=[]", f"geometry.tank.width={width}",
-            f"geometry.blocks.0.width={width}", f"gauges.elevation_x={gauges}"]
-    if lab.args.coarse:  # a shorter ramp, so that the 6 m flume leaves two periods per window
-        base.append("wavemaker.ramp_time=1.5")
+    gauges = PADDLE_GAUGES
+    base = paddle_flume(lab, width)
     shipped = regular_theory(load_case(REGULAR, lab.sets(base)))
     steepness = shipped.height / shipped.wavelength
     periods = lab.args.periods or [shipped.period]
@@ -537,15 +548,12 @@ def study_paddle_spectrum(lab):
     from sphwave_cli.wavemaker.theory import group_speed
 
     width = 6.0  # a continuous sea needs no long flume: the window opens at the first return
-    gauges = [1.0, 1.28, 1.75]
+    gauges = PADDLE_GAUGES
     shipped = regular_theory(load_case(REGULAR, lab.sets([])))
     tp = shipped.period
     hs = round(0.6 * shipped.height, 4)  # about the regular wave's steepness at the peak
-    base = ["geometry.walls=[]", f"geometry.tank.width={width}",
-            f"geometry.blocks.0.width={width}", f"gauges.elevation_x={gauges}",
-            'wavemaker.signal="spectrum"', f"wavemaker.hs={hs}", f"wavemaker.tp={tp!r}"]
-    if lab.args.coarse:
-        base.append("wavemaker.ramp_time=1.5")
+    base = paddle_flume(lab, width) + ['wavemaker.signal="spectrum"', f"wavemaker.hs={hs}",
+                                       f"wavemaker.tp={tp!r}"]
     case = load_case(REGULAR, lab.sets(base))
     depth, g = shipped.depth, 9.81
     fp = 1.0 / tp

@@ -9,7 +9,8 @@ import re
 from pathlib import Path
 
 from sphwave_cli.case import schema
-from sphwave_cli.case.derived import (Derived, bed_level, damping_extent, design_period,
+from sphwave_cli.case.derived import (Derived, absorption_period, absorption_probe_x,
+                                      bed_level, damping_extent, design_period,
                                       design_wavelength, flume_extent, gravity_magnitude,
                                       paddle_depth, paddle_theory, still_water_level)
 from sphwave_cli.case.schema import GRAVITY, Case
@@ -654,8 +655,7 @@ def _check_absorbers(case: Case, errors: list[str]) -> None:
         elif ab.drift_time is None and design_period(case) is None:
             errors.append(f"absorption.drift_time: required with signal = {wm.signal!r} (it "
                           "states no period to default it from)")
-        elif (ab.period is None and design_period(case) is None
-              and "design" in (ab.gain, ab.phase)):
+        elif absorption_period(case) is None and "design" in (ab.gain, ab.phase):
             errors.append(f"absorption.period: required with signal = {wm.signal!r} and gain or "
                           "phase = 'design' (it states no period to tune them to); or set both "
                           "gain = 'shallow' and phase = 'lowpass'")
@@ -693,11 +693,10 @@ def _check_probe_phase(case: Case, errors: list[str]) -> None:
     face, and where that is a quarter period (pi/2) the loop feeds itself in antiphase and
     rings (the coarse paddle flume at T = 1 s, k probe_x = 1.66, sent back 15 times what came;
     solver/absorption.py's ``predicted_reflection``)."""
-    from sphwave_cli.case.derived import absorption_probe_x
     from sphwave_cli.wavemaker.theory import wavenumber
 
     ab = case.absorption
-    period = ab.period if ab.period is not None else design_period(case)
+    period = absorption_period(case)
     if ab.phase != "design" or period is None:
         return
     derived = Derived.from_case(case)

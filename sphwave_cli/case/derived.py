@@ -111,6 +111,13 @@ def design_period(case: Case):
     return None
 
 
+def absorption_period(case: Case):
+    """The period active absorption's 'design' gain and delay are tuned to:
+    ``absorption.period``, else ``design_period`` (None when neither gives one)."""
+    ab = case.absorption
+    return ab.period if ab.period is not None else design_period(case)
+
+
 PROBE_DEPTH_FRACTION = 0.2  # default absorption.probe_x = max(d / 5, 4 h)
 PROBE_H = 4.0
 

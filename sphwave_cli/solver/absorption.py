@@ -253,7 +253,7 @@ def absorber_for(case, scene, target):
     ab = case.absorption
     if ab is None or target is None:
         return None
-    from sphwave_cli.case.derived import absorption_probe_x, design_period
+    from sphwave_cli.case.derived import absorption_period, absorption_probe_x, design_period
     from sphwave_cli.wavemaker.prediction import LinearPrediction
     from sphwave_cli.wavemaker.signals import RegularSignal
     from sphwave_cli.wavemaker.theory import piston_transfer, stokes_second_harmonic, wavenumber
@@ -267,7 +267,7 @@ def absorber_for(case, scene, target):
     predictor = LinearPrediction(target, depth, distances, g=g)
     level = scene.derived.still_water_level
     filter_time = probe_x / math.sqrt(g * depth)
-    period = ab.period if ab.period is not None else design_period(case)
+    period = absorption_period(case)
     gain, delay = controller_tuning(ab.gain, ab.phase, period, depth, g, probe_x, filter_time,
                                     drift)
     bound = None
