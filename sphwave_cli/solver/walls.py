@@ -61,11 +61,11 @@ class WallState(NamedTuple):
 
 
 # No fastmath here (unlike the pair loop): with it, the code numba compiles afresh and the code
-# it loads from its cache sum a wall particle's neighbours with different fused operations
-# (its body, a function of its own, is inlined differently), so a run that compiled and a run
-# that read the cache differed in the last bits, and a resumed run was not bit for bit the one
-# it continued (measured on the coarse dam break, wave model: 4e-12 of the wall pressure at the
-# first step; identical without fastmath, at a cost too small to measure: bench/speed*.md).
+# it loads from its cache sum a wall particle's neighbours with different fused operations, so
+# a run that compiled and a run that read the cache differed in the last bits, and a resumed run
+# was not bit for bit the one it continued (measured on the coarse dam break, wave model: 4e-12
+# of the wall pressure at the first step). Nor is it faster: it vectorises the neighbour sums
+# with gathers, 350-470 us a pass against 270 without (the regular wave, one thread).
 @njit(cache=True, parallel=True, error_model="numpy")
 def wall_pass(kernel, particles, grid, walls, state, drho):
     """For every solid particle: with Adami walls, pressure, density, P/rho^2 and
@@ -75,16 +75,24 @@ def wall_pass(kernel, particles, grid, walls, state, drho):
     # Wall particles are dealt to the threads in turn: only those near fluid have work, and
     # they lie together (the floor under the water, not the wall above it), so equal blocks
     # would not be equal work. Each is independent: the result does not depend on the dealing.
-    # The body is a function of its own: numba loses writes made to a tuple's arrays directly
-    # in (or inlined into) a parallel loop's body.
-    n_solid = particles.x.shape[0] - grid.n_fluid
+    # A lane's work is a function of its own: numba loses writes made to a tuple's arrays
+    # directly in (or inlined into) a parallel loop's body.
     lanes = grid.threads
     for lane in prange(lanes):
-        for s in range(lane, n_solid, lanes):
-            _wall_particle(grid.n_fluid + s, s, kernel, particles, grid, walls, state, drho)
+        _wall_lane(lane, lanes, kernel, particles, grid, walls, state, drho)
 
 
 @njit(cache=True, error_model="numpy")
+def _wall_lane(lane, lanes, kernel, particles, grid, walls, state, drho):
+    """The wall particles lane, lane + lanes, ... of the solid cell list."""
+    # One call a lane and the particle's body inlined into it: a call per particle passes the
+    # particle, grid and state tuples every time, and LLVM inlines it or not by its size (the
+    # body frame's reads tipped it over: 600 us a pass of the regular wave against 270 inlined).
+    for s in range(lane, particles.x.shape[0] - grid.n_fluid, lanes):
+        _wall_particle(grid.n_fluid + s, s, kernel, particles, grid, walls, state, drho)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _wall_particle(w, s, kernel, particles, grid, walls, state, drho):
     """Wall particle w (solid cell list entry s): see ``wall_pass``."""
     P = particles
