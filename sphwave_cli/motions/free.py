@@ -99,11 +99,13 @@ class Free(Motion):
         self.gravity = tuple(float(v) for v in gravity)
         self.centre_rel = np.asarray(centre, float) - np.asarray(reference, float)  # at rest
         self.outline_rel = np.asarray(outline, float) - np.asarray(reference, float)
+        self.outline_radius = float(np.hypot(self.outline_rel[:, 0], self.outline_rel[:, 1]).max())
         g = math.hypot(*self.gravity) or STANDARD_GRAVITY
         # two vertices carry the dry weight at CONTACT_PENETRATION dx each
         self.contact_k = 0.5 * self.mass * g / (CONTACT_PENETRATION * dx)
         self.contact_c = 2.0 * CONTACT_DAMPING * math.sqrt(self.contact_k * 0.5 * self.mass)
         self.contact_reach = CONTACT_REACH * dx
+        self._faces = self._frames = None  # the faces of the last contact test, and their frames
         spring = params.spring
         self.spring_rel = None
         if spring is not None:
@@ -150,12 +152,13 @@ class Free(Motion):
         Mz), 'contact': (Fx, Fy, Mz)}."""
         fx, fy, mz = (float(val) for val in fluid)
         ref = np.array([x, y])
-        total = np.array([fx + self.mass * self.gravity[0] + self.params.force[0],
-                          fy + self.mass * self.gravity[1] + self.params.force[1]])
-        moment = mz
+        m, (gx, gy), (px, py) = self.mass, self.gravity, self.params.force
+        total_x, total_y = fx + m * gx + px, fy + m * gy + py
         # the weight's moment when the body turns about a hinge away from its centre of mass
-        c = self._rotate(self.centre_rel[None, :], angle)[0]
-        moment += c[0] * self.mass * self.gravity[1] - c[1] * self.mass * self.gravity[0]
+        cos_a, sin_a = math.cos(angle), math.sin(angle)
+        cx, cy = self.centre_rel
+        c_x, c_y = cos_a * cx - sin_a * cy, sin_a * cx + cos_a * cy
+        moment = mz + (c_x * m * gy - c_y * m * gx)
         spring = np.zeros(3)
         if self.spring_rel is not None:
             sp = self.params.spring
@@ -168,26 +171,42 @@ class Free(Motion):
                 f = (sp.stiffness * (length - sp.rest_length) - sp.damping * float(vp @ e)) * e
                 spring = np.array([f[0], f[1], r[0] * f[1] - r[1] * f[0]])
         contact = self._contact(ref, angle, u, v, omega, faces)
-        total += spring[:2] + contact[:2]
-        moment += spring[2] + contact[2]
-        ax = total[0] / self.mass if self.free_dofs[0] else 0.0
-        ay = total[1] / self.mass if self.free_dofs[1] else 0.0
+        total_x += float(spring[0] + contact[0])
+        total_y += float(spring[1] + contact[1])
+        moment += float(spring[2] + contact[2])
+        ax = total_x / m if self.free_dofs[0] else 0.0
+        ay = total_y / m if self.free_dofs[1] else 0.0
         alpha = moment / self.inertia if self.free_dofs[2] else 0.0
         return (ax, ay, alpha), {"spring": spring, "contact": contact}
+
+    def _face_frames(self, faces):
+        """Each face's start, unit tangent, normal into the fluid (the faces walk it on their
+        left) and length, and (start, normal) as floats; computed once for the run's faces."""
+        if self._faces is not faces:
+            a, b = faces[:, 0], faces[:, 1]
+            seg = b - a
+            length = np.hypot(seg[:, 0], seg[:, 1])
+            t = seg / length[:, None]
+            n = np.column_stack([-t[:, 1], t[:, 0]])
+            lines = [tuple(float(v) for v in (*a[j], *n[j])) for j in range(len(faces))]
+            self._faces, self._frames = faces, (a, t, n, length, lines)
+        return self._frames
 
     def _contact(self, ref, angle, u, v, omega, faces):
         """(Fx, Fy, Mz) of the penalty contact of the outline's vertices with the faces."""
         out = np.zeros(3)
         if not len(faces):
             return out
+        a, t, n, length, lines = self._face_frames(faces)
+        # Most steps touch nothing: no vertex is farther than the outline's radius from the
+        # reference point, so none is behind a face whose line that point is farther in front
+        # of (the margin covers the rounding of the test, not of the contact's gap).
+        clear = self.outline_radius * (1.0 + 1e-9) + 1e-12
+        if all((ref[0] - ax) * nx + (ref[1] - ay) * ny > clear for ax, ay, nx, ny in lines):
+            return out
         r = self._rotate(self.outline_rel, angle)
         p = ref + r
         vel = np.column_stack([u - omega * r[:, 1], v + omega * r[:, 0]])
-        a, b = faces[:, 0], faces[:, 1]
-        seg = b - a
-        length = np.hypot(seg[:, 0], seg[:, 1])
-        t = seg / length[:, None]
-        n = np.column_stack([-t[:, 1], t[:, 0]])  # into the fluid (faces walk it on their left)
         rel = p[:, None, :] - a[None, :, :]  # vertex k against face j
         along = np.einsum("kjd,jd->kj", rel, t)
         gap = np.einsum("kjd,jd->kj", rel, n)
