@@ -223,7 +223,7 @@ MUTATIONS = [
              "moving wall shows it", ["tests/regression/test_couette.py"]),
     # bodies and loads (issue 25), floating bodies (issue 26)
     Mutation("loads_reaction_sign", "sphwave_cli/sph/loads.py",
-             "                loads.buf[stripe, k, 0] += fx\n", "                loads.buf[stripe, k, 0] -= fx\n",
+             "                loads.buf[stripe, kx, 0] += fx\n", "                loads.buf[stripe, kx, 0] -= fx\n",
              "a body's horizontal load summed with the fluid's sign, not the reaction's",
              ["tests/unit/test_bodies.py", "tests/regression/test_bodies_run.py"]),
     Mutation("loads_moment_at_fluid", "sphwave_cli/solver/rates.py",
