@@ -12,9 +12,10 @@ For every body that asks (``forces = true``; ``geometry.tank.forces``; ``wavemak
   vertical one for the floor (``solver.bodies.WallShares``);
 * ``Fx_face, Fy_face, Mz_face``: method (b), the fluid's pressure integrated over the body's
   wetted faces, :math:`\mathbf F = -\oint p\,\mathbf n\,ds`, n the normal into the fluid, p
-  extrapolated from the fluid to each face point as Adami's walls do (``sph.probes.face_pressure``:
-  exact for a hydrostatic field), at nodes every dx / ``FACE_NODES_PER_DX`` of the faces where
-  the body is now (midpoint rule); a dry node carries nothing;
+  extrapolated from the fluid in front of each face point as Adami's walls do
+  (``sph.probes.face_pressure``: exact for a hydrostatic field), at nodes every
+  dx / ``FACE_NODES_PER_DX`` of the faces where the body is now (midpoint rule); a dry node
+  carries nothing;
 * moving bodies also ``power_pairs`` (W/m): -(F . U + M omega) by method (a), the power the
   body gives the fluid: for a wavemaker, what its drive must deliver (less its own inertia).
 
@@ -84,9 +85,11 @@ class FaceIntegral:
         g = sim.current_grid()
         p = np.empty(len(px))
         gx, gy = sim.terms.gravity
-        face_pressure(sim.kernel, px, py, ax, ay, gx, gy, sim.stepping.clamp_walls, sim.x, sim.y,
-                      sim.rho, sim.h, sim.kind, sim.pressure_now(), g.xmin, g.ymin, g.size,
-                      g.ncx, g.ncy, g.reach, g.start, g.index, p)
+        on_face = np.zeros(len(px))  # the nodes are on the face
+        face_pressure(sim.kernel, px, py, np.ascontiguousarray(nx), np.ascontiguousarray(ny),
+                      on_face, ax, ay, gx, gy, sim.stepping.clamp_walls, sim.x, sim.y, sim.rho,
+                      sim.h, sim.kind, sim.pressure_now(), g.xmin, g.ymin, g.size, g.ncx, g.ncy,
+                      g.reach, g.start, g.index, p)
         fx, fy = -p * nx * self.ds, -p * ny * self.ds
         return float(fx.sum()), float(fy.sum()), float((rx * fy - ry * fx).sum())
 

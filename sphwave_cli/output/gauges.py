@@ -47,18 +47,22 @@ def sample(sim, px, py):
     return phi, p
 
 
-def sample_extrapolated(sim, px, py):
-    """The fluid's pressure at fixed points on a face, extrapolated to each from the fluid
-    around it (``sph.probes.face_pressure``, as the bodies' face loads take it: exact for a
-    hydrostatic field; clamped at 0 as the walls are); NaN where no fluid is within reach."""
+def sample_extrapolated(sim, px, py, nx, ny, ahead):
+    """The fluid's pressure at fixed points ``ahead`` in front of a face, (nx, ny) its normal
+    into the fluid, extrapolated to each from the fluid in front of the face
+    (``sph.probes.face_pressure``, as the bodies' face loads take it: exact for a hydrostatic
+    field; clamped at 0 as the walls are); NaN where no fluid is within reach."""
     g = sim.current_grid()
     px, py = np.ascontiguousarray(px, float), np.ascontiguousarray(py, float)
+    nx, ny = np.ascontiguousarray(nx, float), np.ascontiguousarray(ny, float)
+    ahead = np.ascontiguousarray(ahead, float)
     p = np.empty(len(px))
     still = np.zeros(len(px))
     gx, gy = sim.terms.gravity
-    face_pressure(sim.kernel, px, py, still, still, gx, gy, sim.stepping.clamp_walls, sim.x,
-                  sim.y, sim.rho, sim.h, sim.kind, sim.pressure_now(), g.xmin, g.ymin, g.size,
-                  g.ncx, g.ncy, g.reach, g.start, g.index, p)
+    face_pressure(sim.kernel, px, py, nx, ny, ahead, still, still, gx, gy,
+                  sim.stepping.clamp_walls, sim.x, sim.y, sim.rho, sim.h, sim.kind,
+                  sim.pressure_now(), g.xmin, g.ymin, g.size, g.ncx, g.ncy, g.reach, g.start,
+                  g.index, p)
     phi, _ = sample(sim, px, py)
     return np.where(phi > 0.0, p, np.nan)
 
@@ -186,13 +190,17 @@ def build_gauges(case, scene) -> list[GaugeSeries]:
         px = np.concatenate([s.px for s in sensors])
         py = np.concatenate([s.py for s in sensors])
         cuts = np.cumsum([len(s.px) for s in sensors])[:-1]
+        counts = [len(s.px) for s in sensors]
         extrapolated = np.repeat([s.method == "extrapolated" for s in g.pressure_sensors],
-                                 [len(s.px) for s in sensors])
+                                 counts)
+        nx = np.repeat([float(s.normal[0]) for s in g.pressure_sensors], counts)
+        ny = np.repeat([float(s.normal[1]) for s in g.pressure_sensors], counts)
+        ahead = np.repeat([float(s.offset) for s in g.pressure_sensors], counts)
 
         def read_sensors(sim):
             p = sample(sim, px, py)[1]
             if extrapolated.any():
-                p = np.where(extrapolated, sample_extrapolated(sim, px, py), p)
+                p = np.where(extrapolated, sample_extrapolated(sim, px, py, nx, ny, ahead), p)
             return [s.average(ps) for s, ps in zip(sensors, np.split(p, cuts))]
 
         out.append(GaugeSeries(SENSORS,

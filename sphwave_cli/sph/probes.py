@@ -43,10 +43,12 @@ def interpolate_points(kernel, px, py, x, y, mass, rho, h, kind, pressure, xmin,
 
 
 @njit(cache=True, parallel=True)
-def face_pressure(kernel, px, py, ax, ay, gx, gy, clamp, x, y, rho, h, kind, pressure,
-                  xmin, ymin, size, ncx, ncy, reach, start, index, p_out):
-    r"""The fluid's pressure at points on a solid's face, extrapolated from the fluid around
-    each as Adami, Hu & Adams (2012, Eq. 27) extrapolate it to a wall particle:
+def face_pressure(kernel, px, py, nx, ny, ahead, ax, ay, gx, gy, clamp, x, y, rho, h, kind,
+                  pressure, xmin, ymin, size, ncx, ncy, reach, start, index, p_out):
+    r"""The fluid's pressure at points on or near a solid's face ((nx, ny) the face's normal
+    into the fluid there, ``ahead`` each point's distance in front of the face: 0 on it),
+    extrapolated from the fluid in front of the face as Adami, Hu & Adams (2012, Eq. 27)
+    extrapolate it to a wall particle:
 
     .. math:: p_k = \frac{\sum_f p_f W_{kf} + (\mathbf g - \mathbf a_k) \cdot
               \sum_f \rho_f (\mathbf x_k - \mathbf x_f) W_{kf}}{\sum_f W_{kf}},
@@ -54,8 +56,12 @@ def face_pressure(kernel, px, py, ax, ay, gx, gy, clamp, x, y, rho, h, kind, pre
     with a_k the face point's acceleration (its body's rigid motion). A hydrostatic field comes
     out exact at any point within reach of the fluid, however lopsided its neighbourhood (the
     Shepard average alone would read the pressure of the neighbours' centroid, about h into
-    the fluid). 0 where no fluid is within reach (a dry face); with ``clamp`` never below 0
-    (as the Adami walls are clamped: the extrapolation above a free surface turns negative)."""
+    the fluid). Only the fluid in front of the face counts: a body thinner than the kernel's
+    reach (a gate, a deck) would otherwise read on its dry face the water behind it, and on a
+    face against the bed the water beside it (measured: the Lobovsky gate at rest, 3 dx thick,
+    read 0.04 N/m by the faces where the column pushes 441). A zero normal takes every side. 0
+    where no fluid is within reach (a dry face); with ``clamp`` never below 0 (as the Adami
+    walls are clamped: the extrapolation above a free surface turns negative)."""
     for k in prange(px.shape[0]):
         cx = int(math.floor((px[k] - xmin) / size))
         cy = int(math.floor((py[k] - ymin) / size))
@@ -75,6 +81,8 @@ def face_pressure(kernel, px, py, ax, ay, gx, gy, clamp, x, y, rho, h, kind, pre
                             continue
                         dx = px[k] - x[j]
                         dy = py[k] - y[j]
+                        if dx * nx[k] + dy * ny[k] > ahead[k]:  # behind the face
+                            continue
                         w = kernel_w(kernel, math.sqrt(dx * dx + dy * dy), h[j])
                         sum_w += w
                         sum_p += w * pressure[j]

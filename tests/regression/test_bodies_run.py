@@ -57,6 +57,29 @@ def test_a_lifted_gate_resumes_bit_for_bit_and_writes_its_loads(tmp_path):
     assert summary["particles"]["body"] == folder.summary()["particles"]["body"] > 0
 
 
+@pytest.mark.parametrize("model", ["paper", "wave"])
+def test_a_gate_at_rest_holds_the_column_by_both_methods(tmp_path, model):
+    """The coarse dam break's column (H = 2 m) held by a gate two dx thick whose lift has not
+    begun: its thrust rho g H^2 / 2 = 19 620 N/m within 3 % by both methods, and by the faces
+    no vertical load (its foot stands on the bed, no water under it). The faces read the water
+    in front of each face only: before, the dry face read the column through the gate (Fx by
+    the faces 1 and 18 N/m in all) and the foot the bed's pressure beside it (1 547 and 1 638
+    N/m upward)."""
+    path = tmp_path / "gate.toml"
+    gate = GATE.replace("height = 1.2", "height = 2.2").replace(
+        "accel_time = 0.02", "accel_time = 0.02, start = 10.0")
+    path.write_text((CASES / "dambreak_coarse.toml").read_text() + gate)
+    out = tmp_path / "run"
+    res = run_cli("run", path, "--out", out, "-q", "--end-time", "0.5",
+                  "--set", f"model='{model}'", "--set", "output.snapshots=false")
+    assert res.returncode == 0, res.stderr
+    header, data = read_run_folder(out).forces("gate")
+    col = dict(zip(header, data[data[:, 0] >= 0.25].T))
+    for m in ("pairs", "face"):
+        assert col[f"Fx_{m}"].mean() == pytest.approx(19620.0, rel=0.03), m
+    assert abs(col["Fy_face"].mean()) < 1e-3 * 19620.0
+
+
 def test_still_water_thrust_and_buoyancy_at_coarse_spacing(tmp_path):
     """The shipped still water (the paper's walls) and submerged box (the wave model) at
     dx = 0.05 m, 0.5 s: the right wall's thrust within 3 % of rho g d^2 / 2 = 4905 N/m and the
