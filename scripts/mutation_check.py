@@ -370,6 +370,17 @@ MUTATIONS = [
              "kx, ky = loads.slot[s, 0], loads.slot[s, 0]",
              "a corner's vertical reaction counted with its horizontal one",
              tests=["tests/unit/test_bodies.py"]),
+    # the faces' loads and a free body's contact
+    Mutation("face_reads_behind", "sphwave_cli/sph/probes.py",
+             "if dx * nx[k] + dy * ny[k] > ahead[k]:  # behind the face",
+             "if dx * nx[k] + dy * ny[k] > 1e9:  # behind the face",
+             "a face point reads the water behind its face (a thin gate's dry side, a foot's bed)",
+             tests=["tests/regression/test_bodies_run.py"]),
+    Mutation("contact_skipped_too_soon", "sphwave_cli/motions/free.py",
+             "clear = self.outline_radius * (1.0 + 1e-9) + 1e-12",
+             "clear = -self.outline_radius",
+             "the contact's quick exit taken while a vertex is behind a face",
+             tests=["tests/unit/test_bodies.py"]),
 ]
 
 
