@@ -189,8 +189,8 @@ def build_gauges(case, scene) -> list[GaugeSeries]:
                    for s in g.pressure_sensors]
         px = np.concatenate([s.px for s in sensors])
         py = np.concatenate([s.py for s in sensors])
-        cuts = np.cumsum([len(s.px) for s in sensors])[:-1]
         counts = [len(s.px) for s in sensors]
+        cuts = np.cumsum(counts)[:-1]
         extrapolated = np.repeat([s.method == "extrapolated" for s in g.pressure_sensors],
                                  counts)
         nx = np.repeat([float(s.normal[0]) for s in g.pressure_sensors], counts)

@@ -28,7 +28,7 @@ CATALOGUE = _catalogue()
 @pytest.mark.parametrize("mutation", CATALOGUE.MUTATIONS, ids=lambda m: m.name)
 def test_each_mutation_finds_its_text_once(mutation):
     source = (ROOT / mutation.path).read_text()
-    assert source.count(mutation.old) == 1, f"{mutation.path}: the text to mutate is not there once"
+    assert source.count(mutation.old) == 1, f"{mutation.path}: the text is not there once"
     assert mutation.new != mutation.old
     for test in mutation.tests:
         assert (ROOT / test).is_file(), test
