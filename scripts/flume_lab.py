@@ -40,6 +40,10 @@ runs' cost) and PNG pictures. The studies:
     The same flume with a JONSWAP sea (tp the case's period): a run that absorbs at the far end
     (the generated wave) and, per tuning, one against the bare wall; what the paddle sends back
     per frequency bin, and its energy ratio over 0.7-1.5 fp.
+``still-beach``
+    The regular flume in still water (a paddle stroke of a micrometre), 12 s with the fluid
+    filled down to the beach's face (``particles.fill_slopes``, the wave model's default) and
+    with the bare lattice cut at the face: the water level at the gauges, in 0.5 s means.
 ``long``
     60 s with active absorption and the damping zone: the mean water level, H and Hm0 at the
     gauges over the last 30 s (5 s windows), and the paddle's drift.
@@ -86,8 +90,8 @@ from sphwave_cli.analysis.waves import (EmptyWindow, SingularSpacing, beat_varia
 ROOT = Path(__file__).resolve().parents[1]
 REGULAR = ROOT / "cases" / "regular_wave.toml"
 IRREGULAR = ROOT / "cases" / "irregular_wave.toml"
-STUDIES = ("irregular", "second-order", "damping", "beach", "paddle", "paddle-spectrum",
-           "long", "long-irregular")
+STUDIES = ("irregular", "second-order", "damping", "beach", "still-beach", "paddle",
+           "paddle-spectrum", "long", "long-irregular")
 COARSE_DX = 0.05
 
 
@@ -434,6 +438,57 @@ def study_damping(lab):
 def study_beach(lab):
     reflection_study(lab, "beach", "The shipped 1:10 beach: reflection coefficient", [],
                      [1.5, 2.0, 2.5], 30.0)
+
+
+STILL_END = 12.0  # s: past the long wave's return from the paddle (the seiche's period ~10 s)
+STILL_WINDOW = 0.5  # s: the level's means
+
+
+def study_still_beach(lab):
+    """Still water over the 1:10 beach, the fluid filled to the face or not: does the level
+    stay where it starts? (``setup.geometry.fill_sloped_beds``)"""
+    sets = ["wavemaker.stroke=1e-6"]
+    runs = {"filled": lab.run("still_beach_filled", REGULAR, sets + ["particles.fill_slopes=true"],
+                              STILL_END),
+            "lattice": lab.run("still_beach_lattice", REGULAR,
+                               sets + ["particles.fill_slopes=false"], STILL_END)}
+    fig, (ax,) = _figure(1, (1200, 500))
+    result, rows = {}, []
+    for label, (folder, shown, summary) in runs.items():
+        case = folder.case
+        _, data = folder.gauge(ELEVATION)
+        t = data[:, 0]
+        edges = np.arange(0.0, t[-1] + 1e-9, STILL_WINDOW)
+        mid = 0.5 * (edges[:-1] + edges[1:])
+        levels = np.array([[np.mean(data[(t >= a) & (t < b), 1 + j]) for a, b in
+                            zip(edges[:-1], edges[1:])] for j in range(data.shape[1] - 1)])
+        fluid = summary["particles"]["fluid"]
+        result[label] = {"command": shown, "summary": summary, "window_mid_s": mid,
+                         "gauges_m": case.gauges.elevation_x, "levels_m": levels}
+        for j, x in enumerate(case.gauges.elevation_x):
+            lo, hi = int(np.argmin(levels[j])), int(np.argmax(levels[j]))
+            rows.append(f"| {label} | {fluid} | {x:g} | {1000 * levels[j, lo]:+.2f} at "
+                        f"{mid[lo]:.2f} s | {1000 * levels[j, hi]:+.2f} at {mid[hi]:.2f} s | "
+                        f"{1000 * levels[j, -1]:+.2f} |")
+            if j in (0, len(case.gauges.elevation_x) - 1):
+                ax.plot(mid, 1000 * levels[j], "-" if label == "filled" else "--",
+                        label=f"{label}, x = {x:g} m")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel(f"mean level over {STILL_WINDOW:g} s (mm)")
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.legend()
+    lines = [run_line(f"still_beach_{k}", v[1], v[2]) for k, v in runs.items()] + [
+        "", f"`cases/regular_wave.toml` in still water (stroke 1e-6 m) to {STILL_END:g} s: the "
+        f"water level at each gauge in {STILL_WINDOW:g} s means, its lowest and highest over the "
+        "run and its last. `filled`: the lowest rows of each lattice column above the beach "
+        "re-spaced down to the face (`particles.fill_slopes`, the wave model's default); "
+        "`lattice`: the square lattice cut dx/2 from the face, which leaves a strip dx/2 thick "
+        "on average with no water in it.", "",
+        "| fluid | particles | gauge x (m) | lowest level (mm) | highest level (mm) | at the end (mm) |",
+        "|---|---|---|---|---|---|"] + rows
+    lab.write("still-beach", "Still water over the 1:10 beach: the level with and without the "
+              "fill to the face", lines, result, figures=[("level", fig)])
+    return result
 
 
 # --------------------------------------------------------------------------- paddle
@@ -834,7 +889,8 @@ def main(argv=None):
     lab.command = " ".join(["python scripts/flume_lab.py"] + list(argv if argv is not None
                                                                   else sys.argv[1:]))
     funcs = {"irregular": study_irregular, "second-order": study_second_order,
-             "damping": study_damping, "beach": study_beach, "paddle": study_paddle,
+             "damping": study_damping, "beach": study_beach,
+             "still-beach": study_still_beach, "paddle": study_paddle,
              "paddle-spectrum": study_paddle_spectrum,
              "long": study_long, "long-irregular": study_long_irregular}
     try:

@@ -428,6 +428,20 @@ MUTATIONS = [
              "a_hi_w = a_lo if grid.solid_near[c] else a_hi",
              "the pair loop looks for walls only from the cells far from them",
              tests=["tests/unit/test_neighbours.py"]),
+    Mutation("fill_gap_not_shared", "sphwave_cli/setup/geometry.py",
+             "height = rows * dx + gap", "height = rows * dx",
+             "the fill above a beach re-spaces the lowest rows without taking in the gap below "
+             "them (the still water's volume short by the strip again)",
+             tests=["tests/unit/test_geometry.py"]),
+    Mutation("fill_lowest_a_step_up", "sphwave_cli/setup/geometry.py",
+             "new_ys = y_face + (np.arange(count) + 0.5) * step",
+             "new_ys = y_face + (np.arange(count) + 1.0) * step",
+             "the filled column's lowest particle a whole spacing above the face, not half",
+             tests=["tests/unit/test_geometry.py"]),
+    Mutation("wave_model_unfilled", "sphwave_cli/case/schema.py",
+             '"h_factor": 2.0, "fill_slopes": True}', '"h_factor": 2.0, "fill_slopes": False}',
+             "the wave model's flumes start from the bare lattice above the beach",
+             tests=["tests/unit/test_geometry.py"]),
 ]
 
 
@@ -523,6 +537,9 @@ CATCHERS = {
     "contact_skipped_too_soon": "tests/unit/test_bodies.py::test_a_free_body_comes_to_rest_on_the_floor",
     "walls_near_short": "tests/unit/test_neighbours.py::test_the_cells_near_walls_are_those_within_the_stencil_of_a_wall",
     "walls_near_inverted": "tests/unit/test_terms.py::test_repulsive_wall_force_pushes_within_r0_and_vanishes_beyond",
+    "fill_gap_not_shared": "tests/unit/test_geometry.py::test_filled_beach_column_holds_the_water_between_face_and_surface",
+    "fill_lowest_a_step_up": "tests/unit/test_geometry.py::test_filled_beach_column_holds_the_water_between_face_and_surface",
+    "wave_model_unfilled": "tests/unit/test_geometry.py::test_the_wave_flume_holds_its_still_water_volume",
 }
 
 EXTRA = {m.name: m for m in [

@@ -45,6 +45,11 @@ class Particles:
                          "of dx (uniform in [-jitter, jitter] per axis; stress testing)", "",
                          ge=0.0, le=0.3)
     seed: int = spec(0, "seed of the jitter", "", ge=0)
+    fill_slopes: bool = spec(False, "re-space the lowest rows of each lattice column above a "
+                             "sloped wall (a beach, up to 1:1) so that the water reaches the "
+                             "face: without it the lattice leaves a gap of dx/2 on average, the "
+                             "fluid settles into it and sends a long wave down the flume "
+                             "(model wave: on)")
 
 
 @dataclass(frozen=True)
@@ -387,7 +392,7 @@ MODELS = {
               "physics": {"density_filter": "none", "density_diffusion": 0.0,
                           "density_diffusion_form": "molteni"},
               "time": {"integrator": "verlet"}},
-    "wave": {"particles": {"kernel": "wendland", "h_factor": 2.0},
+    "wave": {"particles": {"kernel": "wendland", "h_factor": 2.0, "fill_slopes": True},
              "boundary": {"model": "adami", "slip": "no_slip", "repulsive": True},
              "physics": {"density_filter": "none", "density_diffusion": 0.1,
                          "density_diffusion_form": "fourtakas", "sps": False, "xsph_eps": 0.0,

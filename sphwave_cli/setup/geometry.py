@@ -95,22 +95,31 @@ def build_scene(case: Case, case_dir=None) -> Scene:
 
     fluid_parts, surfaces = [], []
     rng = np.random.default_rng(case.particles.seed)
+    walls_xy = [(np.asarray(w.points, float), w.solid) for w in geo.walls]
     for i, b in enumerate(geo.blocks):
         xy = block_lattice(b.x0, b.y0, b.width, b.height, dx)
-        if case.particles.jitter > 0.0:
+        spacing = np.full(len(xy), dx)  # each particle's height; its area is dx * spacing
+        fill = case.particles.fill_slopes and walls_xy
+        if case.particles.jitter > 0.0 and not fill:
             xy = xy + rng.uniform(-1.0, 1.0, xy.shape) * case.particles.jitter * dx
-        for w in geo.walls:
-            keep = signed_distance(xy, np.asarray(w.points, float), w.solid) >= 0.5 * dx - 1e-12
-            xy = xy[keep]
+        for points, solid in walls_xy:
+            keep = signed_distance(xy, points, solid) >= 0.5 * dx - 1e-12
+            xy, spacing = xy[keep], spacing[keep]
+        if fill:  # on the lattice, then the jitter (which the wall cut above would undo)
+            xy, spacing = fill_sloped_beds(xy, walls_xy, b.y0, dx)
+            if case.particles.jitter > 0.0:
+                xy = xy + rng.uniform(-1.0, 1.0, xy.shape) * case.particles.jitter * dx
         for part, _ in bodies:  # a body placed in the water displaces it
             if part.extra["displace"]:
-                xy = xy[polygons.signed_distance(xy, part.extra["carve"]) >= 0.5 * dx - 1e-12]
+                keep = polygons.signed_distance(xy, part.extra["carve"]) >= 0.5 * dx - 1e-12
+                xy, spacing = xy[keep], spacing[keep]
         if len(xy) == 0:
             raise CaseError(f"geometry.blocks[{i}]: no fluid left once the part on the solid side "
                             "of the wall polylines and inside the bodies is removed")
         surface = b.surface if b.surface is not None else b.y0 + b.height
         pressure = rho0 * g * np.maximum(surface - xy[:, 1], 0.0)
-        fluid_parts.append(ParticleArrays.block(xy[:, 0], xy[:, 1], Kind.FLUID, mass, h,
+        fluid_parts.append(ParticleArrays.block(xy[:, 0], xy[:, 1], Kind.FLUID,
+                                                rho0 * dx * spacing, h,
                                                 tait_density(pressure, rho0, c, gamma)))
         surfaces.append((b.x0, b.x0 + b.width, surface))
 
@@ -194,6 +203,79 @@ def block_lattice(x0, y0, width, height, dx):
     ys = y0 + (np.arange(ny) + 0.5) * dx
     gx, gy = np.meshgrid(xs, ys, indexing="ij")
     return np.column_stack([gx.ravel(), gy.ravel()])
+
+
+# Rows of a column above a sloped bed that share its gap (fill_sloped_beds): enough that the
+# spacing stays within 0.875-1.17 dx where the column is deep, few enough that the lattice
+# above is untouched.
+FILL_ROWS = 3
+
+
+def bed_faces(walls, max_slope=1.0):
+    """The segments of the polyline walls that are a bed: fluid above, solid below, no steeper
+    than ``max_slope``; as (x_lo, x_hi, y at x_lo, slope)."""
+    faces = []
+    for points, solid in walls:
+        for a, b in zip(points[:-1], points[1:]):
+            dx_seg, dy_seg = b - a
+            # the fluid's side is the left of travel when the solid is on the right
+            up = dx_seg > 0.0 if solid == "right" else dx_seg < 0.0
+            if dx_seg != 0.0 and up and abs(dy_seg) <= max_slope * abs(dx_seg):
+                lo, hi = (a, b) if dx_seg > 0.0 else (b, a)
+                faces.append((lo[0], hi[0], lo[1], (hi[1] - lo[1]) / (hi[0] - lo[0])))
+    return faces
+
+
+def fill_sloped_beds(xy, walls, y_bottom, dx):
+    """Close the gap that a square lattice leaves above a sloped bed (a beach).
+
+    The wall cut keeps a lattice point when it is at least dx/2 from the face, so above a slope
+    the lowest particle of each column sits between dx/2 and 3 dx/2 above the face: on average a
+    strip dx/2 thick with no water in it. The fluid settles into it in the first second, and the
+    volume it takes (0.05 m2 on the 5 m beach of cases/regular_wave.toml at dx = 0.02 m) leaves
+    the rest of the flume as a long wave: the still water's level at the gauges fell by 9 mm
+    and came back over a 10 s seiche (bench/beach_fill.md).
+
+    In each lattice column above a bed face (``bed_faces``: no steeper than 1:1), the lowest
+    ``FILL_ROWS`` particles and the gap g below them are shared out again: as many particles as
+    the height K dx + g holds to the nearest whole one, evenly spaced from the face, each with
+    its height as its spacing (its mass is rho0 dx spacing). The column's water is then the
+    height between the face and the surface, exactly. Columns whose lowest particle stands on
+    the block's bottom (``y_bottom``) or on the tank floor are left alone.
+
+    Returns the points (columns in the order given, the filled ones re-made) and each one's
+    spacing."""
+    faces = bed_faces(walls)
+    spacing = np.full(len(xy), dx)
+    if not faces or len(xy) == 0:
+        return xy, spacing
+    columns = np.round(xy[:, 0] / dx * 2.0).astype(np.int64)  # lattice columns, exactly
+    order = np.lexsort((xy[:, 1], columns))
+    xy, columns = xy[order], columns[order]
+    starts = np.flatnonzero(np.r_[True, columns[1:] != columns[:-1]])
+    ends = np.r_[starts[1:], len(xy)]
+    out_xy, out_spacing = [], []
+    for s, e in zip(starts, ends):
+        x, ys = xy[s, 0], xy[s:e, 1]
+        y_low = ys[0]
+        under = [y0 + slope * (x - x_lo) for x_lo, x_hi, y0, slope in faces
+                 if x_lo <= x <= x_hi and y0 + slope * (x - x_lo) < y_low]
+        y_face = max(under) if under else -np.inf
+        gap = y_low - 0.5 * dx - y_face
+        if y_face <= y_bottom or not 0.0 < gap < 1.5 * dx:
+            out_xy.append(xy[s:e])
+            out_spacing.append(np.full(e - s, dx))
+            continue
+        run = 1 + int(np.argmax(np.r_[np.diff(ys) > 1.5 * dx, True]))  # the stack on the face
+        rows = min(FILL_ROWS, run)
+        height = rows * dx + gap
+        count = max(1, int(round(height / dx)))
+        step = height / count
+        new_ys = y_face + (np.arange(count) + 0.5) * step
+        out_xy.append(np.column_stack([np.full(count + (e - s) - rows, x),
+                                       np.r_[new_ys, ys[rows:]]]))
+        out_spacing.append(np.r_[np.full(count, step), np.full(e - s - rows, dx)])
+    return np.vstack(out_xy), np.concatenate(out_spacing)
 
 
 def tank_walls(tank, dx, extra_left=0.0):

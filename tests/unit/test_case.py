@@ -29,8 +29,9 @@ def test_shipped_case_sets_up_and_steps(path):
     back unchanged from its resolved TOML, sets up (its paddle signal, read relative to the
     case file, and its particles) and takes three steps from rest: no numerical failure, no
     fluid speed above 1 % of the speed of sound, no fluid particle moved by dx / 100 and no
-    density 1 % from rho0. Measured: at most 0.34 % of c (where the lattice meets a sloping
-    beach; 0.16 % at the dam-break's free corner), 0.0017 dx, 0.6 % (the hydrostatic start):
+    density 1 % from rho0. Measured: at most 0.33 % of c (at the irregular case's beach toe and
+    the green-water deck; 0.16 % at the dam-break's free corner; the standing wave starts
+    moving), 0.0025 dx, 0.6 % (the hydrostatic start):
     fluid placed inside a wall, a start out of balance or a jumping paddle would show."""
     from sphwave_cli.run import prepare
     from sphwave_cli.solver.simulation import Simulation
@@ -42,7 +43,12 @@ def test_shipped_case_sets_up_and_steps(path):
     assert (scene.paddle_signal is None) == (case.wavemaker is None)
     p = scene.particles
     fluid = p.kind == 0
-    assert fluid.sum() > 0 and np.all(p.mass == pytest.approx(case.fluid.rho0 * case.particles.dx ** 2))
+    m0 = case.fluid.rho0 * case.particles.dx ** 2
+    assert fluid.sum() > 0 and np.all(p.mass[~fluid] == pytest.approx(m0))
+    # a particle filled down to a beach's face carries its spacing's share (0.75-1.5 dx)
+    filled = fluid & (np.abs(p.mass - m0) > 1e-9 * m0)
+    assert not filled.any() or (case.particles.fill_slopes and case.geometry.walls)
+    assert np.all((p.mass[filled] >= 0.75 * m0 * (1 - 1e-9)) & (p.mass[filled] <= 1.5 * m0 * (1 + 1e-9)))
     sim = Simulation.from_case(case, scene)
     assert sim.run(max_steps=3) == "max_steps" and sim.stats.steps == 3 and sim.t > 0
     f = sim.fields()
