@@ -137,6 +137,12 @@ def read(path=PIN_FILE):
     return rec
 
 
+def _field_deviation(a, b) -> float:
+    """Largest |a - b| over the particles; infinite when their counts differ (the set-up
+    changed: another particle count is as far from the pin as a run can be)."""
+    return float(np.max(np.abs(a - b))) if np.shape(a) == np.shape(b) else math.inf
+
+
 def compare(new, stored, case=None):
     """Largest difference of each pinned quantity, in units of its tolerance (<= 1 passes):
     the state fields against STATE_TOL times their scale, the gauges against GAUGE_BAND."""
@@ -144,8 +150,7 @@ def compare(new, stored, case=None):
     sc = scales(case)
     out = {}
     for k in FIELDS:
-        a, b = new[f"state_{k}"], stored[f"state_{k}"]
-        out[k] = float(np.max(np.abs(a - b))) / (STATE_TOL * sc[k])
+        out[k] = _field_deviation(new[f"state_{k}"], stored[f"state_{k}"]) / (STATE_TOL * sc[k])
     out["t"] = abs(float(new["state_t"]) - float(stored["state_t"])) / (STATE_TOL * float(stored["state_t"]))
     for k in ("front_x", "column_height"):
         out[k] = float(np.max(np.abs(new[k] - stored[k]))) / GAUGE_BAND
@@ -192,7 +197,7 @@ def wave_compare(new, stored):
     derived = Derived.from_case(case)
     u = math.sqrt(derived.g * derived.still_water_depth)
     sc = {"x": derived.dx, "y": derived.dx, "vx": u, "vy": u, "rho": case.fluid.rho0}
-    out = {k: float(np.max(np.abs(new[f"state_{k}"] - stored[f"state_{k}"]))) / (STATE_TOL * sc[k])
+    out = {k: _field_deviation(new[f"state_{k}"], stored[f"state_{k}"]) / (STATE_TOL * sc[k])
            for k in FIELDS}
     out["t"] = abs(float(new["state_t"]) - float(stored["state_t"])) / (STATE_TOL * float(stored["state_t"]))
     out["paddle_x"] = abs(float(new["paddle_x"]) - float(stored["paddle_x"])) / (STATE_TOL * derived.dx)
