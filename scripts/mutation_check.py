@@ -244,8 +244,10 @@ MUTATIONS = [
              "a moving body placed at t + dt at the midpoint schemes' predictor, not t + dt/2",
              ["tests/unit/test_bodies.py"]),
     Mutation("free_corrector_from_start", "sphwave_cli/solver/bodies.py",
-             'acc = self._accelerations(self._stages["half"], b, sim)',
-             "acc = self._accelerations(now, b, sim)",
+             "a0, a1, a2 = free_accelerations(params, outline, faces, half[X, b], half[Y, b],\n"
+             "                                        half[ANGLE, b], half[U, b], half[V, b], half[OMEGA, b],",
+             "a0, a1, a2 = free_accelerations(params, outline, faces, now[X, b], now[Y, b],\n"
+             "                                        now[ANGLE, b], now[U, b], now[V, b], now[OMEGA, b],",
              "a free body corrected with the external loads of the step's start, not the middle's",
              ["tests/unit/test_bodies.py"]),
     Mutation("free_inertia_from_particles_off", "sphwave_cli/setup/bodies.py",
@@ -413,8 +415,8 @@ MUTATIONS = [
              "a moving body's particles kept in the cells of the last re-sort (the pair loop "
              "misses its new neighbours)"),
     Mutation("contact_skipped_too_soon", "sphwave_cli/motions/free.py",
-             "clear = self.outline_radius * (1.0 + 1e-9) + 1e-12",
-             "clear = -self.outline_radius",
+             "clear = p[P_RADIUS] * (1.0 + 1e-9) + 1e-12",
+             "clear = -p[P_RADIUS]",
              "the contact's quick exit taken while a vertex is behind a face",
              tests=["tests/unit/test_bodies.py"]),
     Mutation("walls_near_short", "sphwave_cli/sph/neighbours.py",

@@ -39,6 +39,7 @@ from dataclasses import dataclass
 from typing import Optional
 
 import numpy as np
+from numba import njit
 
 from sphwave_cli.motions.base import Motion
 from sphwave_cli.spec import spec
@@ -48,7 +49,6 @@ DOFS = ("surge", "heave", "roll")
 CONTACT_PENETRATION = 0.02  # of dx: how far the dry weight presses a body into a face
 CONTACT_DAMPING = 1.0  # of the critical damping of the contact spring
 CONTACT_REACH = 3.0  # in dx: a vertex further behind a face than this is not touching it
-NO_LOAD = (0.0, 0.0, 0.0)  # (Fx, Fy, Mz) of a spring or contact that is not there
 
 
 @dataclass(frozen=True)
@@ -106,7 +106,6 @@ class Free(Motion):
         self.contact_k = 0.5 * self.mass * g / (CONTACT_PENETRATION * dx)
         self.contact_c = 2.0 * CONTACT_DAMPING * math.sqrt(self.contact_k * 0.5 * self.mass)
         self.contact_reach = CONTACT_REACH * dx
-        self._faces = self._frames = None  # the faces of the last contact test, and their frames
         spring = params.spring
         self.spring_rel = None
         if spring is not None:
@@ -141,85 +140,126 @@ class Free(Motion):
         return f"free ({free}), mass {self.mass:.4g} kg/m, inertia {self.inertia:.4g} kg m{extra}"
 
     # ------------------------------------------------------------------ the dynamics
-    def _rotate(self, rel, angle):
-        c, s = math.cos(angle), math.sin(angle)
-        return np.column_stack([c * rel[..., 0] - s * rel[..., 1], s * rel[..., 0] + c * rel[..., 1]])
+    def packed(self) -> np.ndarray:
+        """Mass, inertia, loads, constraints, spring and contact as the compiled dynamics read
+        them (``free_accelerations``; the ``P_*`` indices)."""
+        p = np.zeros(P_SIZE)
+        p[P_MASS], p[P_INERTIA] = self.mass, self.inertia
+        p[P_GX], p[P_GY] = self.gravity
+        p[P_FX], p[P_FY] = self.params.force
+        p[P_SURGE:P_ROLL + 1] = self.free_dofs
+        p[P_CX], p[P_CY] = self.centre_rel
+        sp = self.params.spring
+        if sp is not None:
+            p[P_SPRING] = 1.0
+            p[P_ANCHOR_X], p[P_ANCHOR_Y] = sp.anchor
+            p[P_STIFFNESS], p[P_DAMPING], p[P_REST_LENGTH] = sp.stiffness, sp.damping, sp.rest_length
+            p[P_ATTACH_X], p[P_ATTACH_Y] = self.spring_rel
+        p[P_CONTACT_K], p[P_CONTACT_C] = self.contact_k, self.contact_c
+        p[P_REACH], p[P_RADIUS] = self.contact_reach, self.outline_radius
+        return p
 
     def accelerations(self, x, y, angle, u, v, omega, fluid, faces):
         """((ax, ay, alpha), external loads) of the body in the state (x, y, angle, u, v,
         omega) of its reference point, with the fluid's load ``fluid`` = (Fx, Fy, Mz about the
-        reference point) of the same state and the fixed walls' face segments ``faces`` ((k, 2,
-        2), fluid on their left) for the contact; the external loads are {'spring': (Fx, Fy,
-        Mz), 'contact': (Fx, Fy, Mz)}."""
-        fx, fy, mz = (float(val) for val in fluid)
-        m, (gx, gy), (px, py) = self.mass, self.gravity, self.params.force
-        total_x, total_y = fx + m * gx + px, fy + m * gy + py
-        # the weight's moment when the body turns about a hinge away from its centre of mass
-        cos_a, sin_a = math.cos(angle), math.sin(angle)
-        cx, cy = self.centre_rel
-        c_x, c_y = cos_a * cx - sin_a * cy, sin_a * cx + cos_a * cy
-        moment = mz + (c_x * m * gy - c_y * m * gx)
-        spring = NO_LOAD
-        if self.spring_rel is not None:
-            ref = np.array([x, y])
-            sp = self.params.spring
-            r = self._rotate(self.spring_rel[None, :], angle)[0]
-            d = np.asarray(sp.anchor) - (ref + r)
-            length = float(np.hypot(*d))
-            if length > 0.0:
-                e = d / length
-                vp = np.array([u - omega * r[1], v + omega * r[0]])
-                f = (sp.stiffness * (length - sp.rest_length) - sp.damping * float(vp @ e)) * e
-                spring = np.array([f[0], f[1], r[0] * f[1] - r[1] * f[0]])
-        contact = self._contact(x, y, angle, u, v, omega, faces)
-        total_x += float(spring[0] + contact[0])
-        total_y += float(spring[1] + contact[1])
-        moment += float(spring[2] + contact[2])
-        ax = total_x / m if self.free_dofs[0] else 0.0
-        ay = total_y / m if self.free_dofs[1] else 0.0
-        alpha = moment / self.inertia if self.free_dofs[2] else 0.0
-        return (ax, ay, alpha), {"spring": spring, "contact": contact}
+        reference point) of the same state and the fixed walls' faces ``faces`` (``face_table``)
+        for the contact; the external loads are {'spring': (Fx, Fy, Mz), 'contact': (Fx, Fy,
+        Mz)}. The solver calls the compiled ``free_accelerations`` itself."""
+        external = np.zeros((2, 3))
+        acc = free_accelerations(self.packed(), np.ascontiguousarray(self.outline_rel), faces,
+                                 x, y, angle, u, v, omega, float(fluid[0]), float(fluid[1]),
+                                 float(fluid[2]), external)
+        return acc, {"spring": external[0], "contact": external[1]}
 
-    def _face_frames(self, faces):
-        """Each face's start, unit tangent, normal into the fluid (the faces walk it on their
-        left) and length, and (start, normal) as floats; computed once for the run's faces."""
-        if self._faces is not faces:
-            a, b = faces[:, 0], faces[:, 1]
-            seg = b - a
-            length = np.hypot(seg[:, 0], seg[:, 1])
-            t = seg / length[:, None]
-            n = np.column_stack([-t[:, 1], t[:, 0]])
-            lines = [tuple(float(v) for v in (*a[j], *n[j])) for j in range(len(faces))]
-            self._faces, self._frames = faces, (a, t, n, length, lines)
-        return self._frames
 
-    def _contact(self, x, y, angle, u, v, omega, faces):
-        """(Fx, Fy, Mz) of the penalty contact of the outline's vertices with the faces, the
-        reference point at (x, y)."""
-        if not len(faces):
-            return NO_LOAD
-        a, t, n, length, lines = self._face_frames(faces)
-        # Most steps touch nothing: no vertex is farther than the outline's radius from the
-        # reference point, so none is behind a face whose line that point is farther in front
-        # of (the margin covers the rounding of the test, not of the contact's gap).
-        clear = self.outline_radius * (1.0 + 1e-9) + 1e-12
-        if all((x - ax) * nx + (y - ay) * ny > clear for ax, ay, nx, ny in lines):
-            return NO_LOAD
-        out = np.zeros(3)
-        ref = np.array([x, y])
-        r = self._rotate(self.outline_rel, angle)
-        p = ref + r
-        vel = np.column_stack([u - omega * r[:, 1], v + omega * r[:, 0]])
-        rel = p[:, None, :] - a[None, :, :]  # vertex k against face j
-        along = np.einsum("kjd,jd->kj", rel, t)
-        gap = np.einsum("kjd,jd->kj", rel, n)
-        touching = (gap < 0.0) & (gap > -self.contact_reach) & (along >= 0.0) \
-            & (along <= length[None, :])
-        for k, j in zip(*np.nonzero(touching)):
-            vn = float(vel[k] @ n[j])
-            f = (-self.contact_k * gap[k, j] - (self.contact_c * vn if vn < 0.0 else 0.0)) * n[j]
-            out += (f[0], f[1], r[k, 0] * f[1] - r[k, 1] * f[0])
-        return out
+# The packed parameters of a free body (``Free.packed``), by index.
+(P_MASS, P_INERTIA, P_GX, P_GY, P_FX, P_FY, P_SURGE, P_HEAVE, P_ROLL, P_CX, P_CY, P_SPRING,
+ P_ANCHOR_X, P_ANCHOR_Y, P_STIFFNESS, P_DAMPING, P_REST_LENGTH, P_ATTACH_X, P_ATTACH_Y,
+ P_CONTACT_K, P_CONTACT_C, P_REACH, P_RADIUS, P_SIZE) = range(24)
+
+
+def face_table(faces) -> np.ndarray:
+    """The fixed walls' face segments ((k, 2, 2), fluid on their left) as rows of (start x,
+    start y, unit tangent x, y, normal into the fluid x, y, length) for ``free_accelerations``."""
+    faces = np.asarray(faces, float).reshape(-1, 2, 2)
+    a, b = faces[:, 0], faces[:, 1]
+    seg = b - a
+    length = np.hypot(seg[:, 0], seg[:, 1])
+    t = seg / length[:, None] if len(faces) else seg
+    return np.ascontiguousarray(np.column_stack([a, t, -t[:, 1], t[:, 0], length]))
+
+
+@njit(cache=True)
+def free_accelerations(p, outline, faces, x, y, angle, u, v, omega, fx, fy, mz, external):
+    """(ax, ay, alpha) of a free body (its packed parameters ``p``, outline relative to its
+    reference point at rest) in the state (x, y, angle, u, v, omega) of its reference point,
+    the fluid's load (fx, fy, mz about the reference point) of that state; the spring's and the
+    contact's (Fx, Fy, Mz) go to external[0] and external[1]. Compiled: it runs at every stage
+    of every step, where Python's cost per call was a percent of a small scene's step."""
+    m = p[P_MASS]
+    gx, gy = p[P_GX], p[P_GY]
+    total_x = fx + m * gx + p[P_FX]
+    total_y = fy + m * gy + p[P_FY]
+    cos_a, sin_a = math.cos(angle), math.sin(angle)
+    # the weight's moment when the body turns about a hinge away from its centre of mass
+    c_x = cos_a * p[P_CX] - sin_a * p[P_CY]
+    c_y = sin_a * p[P_CX] + cos_a * p[P_CY]
+    moment = mz + (c_x * m * gy - c_y * m * gx)
+    external[:, :] = 0.0
+    if p[P_SPRING] != 0.0:
+        # F = k (L - L0) e - c (v_P . e) e, e the unit vector from the point to the anchor
+        rx = cos_a * p[P_ATTACH_X] - sin_a * p[P_ATTACH_Y]
+        ry = sin_a * p[P_ATTACH_X] + cos_a * p[P_ATTACH_Y]
+        dx, dy = p[P_ANCHOR_X] - (x + rx), p[P_ANCHOR_Y] - (y + ry)
+        length = math.hypot(dx, dy)
+        if length > 0.0:
+            ex, ey = dx / length, dy / length
+            vpx, vpy = u - omega * ry, v + omega * rx
+            pull = p[P_STIFFNESS] * (length - p[P_REST_LENGTH]) - p[P_DAMPING] * (vpx * ex + vpy * ey)
+            external[0, 0], external[0, 1] = pull * ex, pull * ey
+            external[0, 2] = rx * external[0, 1] - ry * external[0, 0]
+    _contact(p, outline, faces, x, y, cos_a, sin_a, u, v, omega, external)
+    total_x += external[0, 0] + external[1, 0]
+    total_y += external[0, 1] + external[1, 1]
+    moment += external[0, 2] + external[1, 2]
+    ax = total_x / m if p[P_SURGE] != 0.0 else 0.0
+    ay = total_y / m if p[P_HEAVE] != 0.0 else 0.0
+    alpha = moment / p[P_INERTIA] if p[P_ROLL] != 0.0 else 0.0
+    return ax, ay, alpha
+
+
+@njit(cache=True)
+def _contact(p, outline, faces, x, y, cos_a, sin_a, u, v, omega, external):
+    """The penalty contact of the outline's vertices with the faces, summed into external[1]
+    (the reference point at (x, y))."""
+    # Most steps touch nothing: no vertex is farther than the outline's radius from the
+    # reference point, so none is behind a face whose line that point is farther in front of
+    # (the margin covers the rounding of the test, not of the contact's gap).
+    clear = p[P_RADIUS] * (1.0 + 1e-9) + 1e-12
+    near = False
+    for j in range(faces.shape[0]):
+        if (x - faces[j, 0]) * faces[j, 4] + (y - faces[j, 1]) * faces[j, 5] <= clear:
+            near = True
+            break
+    if not near:
+        return
+    k_c, c_c, reach = p[P_CONTACT_K], p[P_CONTACT_C], p[P_REACH]
+    for k in range(outline.shape[0]):
+        rx = cos_a * outline[k, 0] - sin_a * outline[k, 1]
+        ry = sin_a * outline[k, 0] + cos_a * outline[k, 1]
+        vx, vy = u - omega * ry, v + omega * rx
+        for j in range(faces.shape[0]):
+            relx, rely = x + rx - faces[j, 0], y + ry - faces[j, 1]
+            along = relx * faces[j, 2] + rely * faces[j, 3]
+            gap = relx * faces[j, 4] + rely * faces[j, 5]
+            if gap < 0.0 and gap > -reach and along >= 0.0 and along <= faces[j, 6]:
+                nx, ny = faces[j, 4], faces[j, 5]
+                vn = vx * nx + vy * ny
+                push = -k_c * gap - (c_c * vn if vn < 0.0 else 0.0)
+                f_x, f_y = push * nx, push * ny
+                external[1, 0] += f_x
+                external[1, 1] += f_y
+                external[1, 2] += rx * f_y - ry * f_x
 
 
 def build(params: Params, case_dir=None):

@@ -30,9 +30,13 @@ import numpy as np
 from numba import njit
 
 from sphwave_cli.motions import RigidState
+from sphwave_cli.motions.free import face_table, free_accelerations
 
-# the BodyFrame fields, in order (checkpoint keys ``body_<field>``)
+# the BodyFrame fields, in order (checkpoint keys ``body_<field>``), and their rows
 FRAME_FIELDS = ("x", "y", "angle", "u", "v", "omega", "ax", "ay", "alpha")
+X, Y, ANGLE, U, V, OMEGA, AX, AY, ALPHA = range(len(FRAME_FIELDS))
+# a free body's stages (``step_free``)
+PREDICT_FRESH, PREDICT, LEAPFROG, LEAPFROG_EULER, CORRECT = range(5)
 
 
 class BodyLayout(NamedTuple):
@@ -48,7 +52,9 @@ class BodyLayout(NamedTuple):
 
 class BodyFrame(NamedTuple):
     """The rigid state of every body at one instant (absolute position of the reference point,
-    angle from rest, their rates and accelerations), arrays over the bodies."""
+    angle from rest, their rates and accelerations), arrays over the bodies: the rows of one
+    (fields, bodies) array when made by ``new_frame`` (``rows``), which the compiled stages
+    take whole."""
 
     x: np.ndarray
     y: np.ndarray
@@ -61,20 +67,37 @@ class BodyFrame(NamedTuple):
     alpha: np.ndarray
 
     def copy(self) -> "BodyFrame":
-        return BodyFrame(*(a.copy() for a in self))
+        return new_frame(self.rows.copy())
+
+    @property
+    def rows(self) -> np.ndarray:
+        """The (fields, bodies) array whose rows the fields are (a frame from ``new_frame``)."""
+        rows = self.x.base  # checked in part: this runs at every stage of every step
+        if rows is None or rows.ndim != 2 or self.alpha.base is not rows:
+            raise ValueError("this BodyFrame's fields are not the rows of one array (new_frame)")
+        return rows
+
+
+def new_frame(rows) -> BodyFrame:
+    """A BodyFrame whose fields are the rows of ``rows`` ((fields, bodies), its own memory)."""
+    rows = np.array(rows, dtype=np.float64, order="C")
+    return BodyFrame(*rows)
 
 
 @njit(cache=True)
-def place_bodies(layout, frame, n_fluid, x, y, vx, vy):
-    """Place every moving body's particles from the frame: x_k = R + Q(theta) r_k and
-    u_k = U + omega z x (x_k - R). On one thread: a few nanoseconds a particle, less than
-    waking the threads costs for a body of a few hundred, at every stage of every step."""
-    for m in range(layout.moving.shape[0]):
-        b = layout.moving[m]
-        c, s = math.cos(frame.angle[b]), math.sin(frame.angle[b])
-        bx, by, bu, bv, bw = frame.x[b], frame.y[b], frame.u[b], frame.v[b], frame.omega[b]
-        for k in range(layout.first[b], layout.end[b]):
-            lx, ly = layout.local_x[k], layout.local_y[k]
+def place_bodies(first, end, moving, local_x, local_y, frame, n_fluid, x, y, vx, vy):
+    """Place every moving body's particles (``BodyLayout``'s arrays) from the frame's rows
+    (``BodyFrame.rows``): x_k = R + Q(theta) r_k and u_k = U + omega z x (x_k - R). On one
+    thread: a few nanoseconds a particle, less than waking the threads costs for a body of a
+    few hundred, at every stage of every step. Plain arrays, not the layout's NamedTuple:
+    numba's dispatch unboxed that tuple in 4 us a call, three times the placement of a
+    336-particle box."""
+    for m in range(moving.shape[0]):
+        b = moving[m]
+        c, s = math.cos(frame[ANGLE, b]), math.sin(frame[ANGLE, b])
+        bx, by, bu, bv, bw = frame[X, b], frame[Y, b], frame[U, b], frame[V, b], frame[OMEGA, b]
+        for k in range(first[b], end[b]):
+            lx, ly = local_x[k], local_y[k]
             rx = c * lx - s * ly
             ry = s * lx + c * ly
             i = n_fluid + k
@@ -82,6 +105,56 @@ def place_bodies(layout, frame, n_fluid, x, y, vx, vy):
             y[i] = by + ry
             vx[i] = bu - bw * ry
             vy[i] = bv + bw * rx
+
+
+@njit(cache=True)
+def step_free(mode, b, dt, dt_prev, params, outline, faces, now, half, out, fluid, u_prev,
+              external):
+    """Free body b's state at one stage of the step, into ``out`` (frame rows, as ``now`` and
+    ``half``), from the state ``now``, the fluid's load ``fluid`` (Fx, Fy, Mz) of the last
+    evaluation and the body's dynamics (``motions.free.free_accelerations``; the spring's and
+    contact's loads go to ``external``). ``mode``: PREDICT_FRESH / PREDICT, the midpoint
+    schemes' half step with the accelerations of an evaluation at the step's start or those
+    stored now; CORRECT, the whole step from the middle's (the 'half' stage's state and the
+    loads evaluated there); LEAPFROG / LEAPFROG_EULER, Verlet's step from the step's start
+    (``u_prev``, the body's velocity at n-1, and ``dt_prev`` the last step's dt; the Euler
+    restart). Compiled with the placement's cost in mind: it runs at every stage."""
+    p0, p1, p2 = now[X, b], now[Y, b], now[ANGLE, b]
+    w0, w1, w2 = now[U, b], now[V, b], now[OMEGA, b]
+    if mode == PREDICT_FRESH or mode == PREDICT:
+        if mode == PREDICT_FRESH:
+            a0, a1, a2 = free_accelerations(params, outline, faces, p0, p1, p2, w0, w1, w2,
+                                            fluid[0], fluid[1], fluid[2], external)
+        else:
+            a0, a1, a2 = now[AX, b], now[AY, b], now[ALPHA, b]
+        n0, n1, n2 = p0 + 0.5 * dt * w0, p1 + 0.5 * dt * w1, p2 + 0.5 * dt * w2
+        v0, v1, v2 = w0 + 0.5 * dt * a0, w1 + 0.5 * dt * a1, w2 + 0.5 * dt * a2
+    elif mode == LEAPFROG or mode == LEAPFROG_EULER:
+        a0, a1, a2 = free_accelerations(params, outline, faces, p0, p1, p2, w0, w1, w2,
+                                        fluid[0], fluid[1], fluid[2], external)
+        n0 = p0 + dt * w0 + 0.5 * dt * dt * a0
+        n1 = p1 + dt * w1 + 0.5 * dt * dt * a1
+        n2 = p2 + dt * w2 + 0.5 * dt * dt * a2
+        if mode == LEAPFROG_EULER:
+            v0, v1, v2 = w0 + dt * a0, w1 + dt * a1, w2 + dt * a2
+        else:
+            # over the two steps it spans (the fluid's leapfrog takes 2 dt: the same while dt
+            # holds, exact for a steady acceleration when it does not)
+            v0 = u_prev[b, 0] + (dt_prev + dt) * a0
+            v1 = u_prev[b, 1] + (dt_prev + dt) * a1
+            v2 = u_prev[b, 2] + (dt_prev + dt) * a2
+        u_prev[b, 0], u_prev[b, 1], u_prev[b, 2] = w0, w1, w2
+    else:  # CORRECT
+        a0, a1, a2 = free_accelerations(params, outline, faces, half[X, b], half[Y, b],
+                                        half[ANGLE, b], half[U, b], half[V, b], half[OMEGA, b],
+                                        fluid[0], fluid[1], fluid[2], external)
+        v0, v1, v2 = w0 + dt * a0, w1 + dt * a1, w2 + dt * a2
+        n0 = p0 + 0.5 * dt * (w0 + v0)
+        n1 = p1 + 0.5 * dt * (w1 + v1)
+        n2 = p2 + 0.5 * dt * (w2 + v2)
+    out[X, b], out[Y, b], out[ANGLE, b] = n0, n1, n2
+    out[U, b], out[V, b], out[OMEGA, b] = v0, v1, v2
+    out[AX, b], out[AY, b], out[ALPHA, b] = a0, a1, a2
 
 
 class Bodies:
@@ -127,8 +200,14 @@ class Bodies:
         self.faces = np.array([(a, b) for p in self.parts if not p.moves and p.count
                                for face in p.faces for a, b in zip(face[:-1], face[1:])],
                               dtype=float).reshape(-1, 2, 2)
-        # each free body's external loads (spring, contact) of its last evaluation
-        self.free_loads = {b: {"spring": np.zeros(3), "contact": np.zeros(3)} for b in self.free}
+        self.face_rows = face_table(self.faces)
+        # each free body's packed dynamics and outline (motions.free), and its external loads
+        # (spring, contact) of its last evaluation, rows of the array the stage writes
+        self._dynamics = {b: (self.parts[b].motion.packed(),
+                              np.ascontiguousarray(self.parts[b].motion.outline_rel))
+                          for b in self.free}
+        self._external = {b: np.zeros((2, 3)) for b in self.free}
+        self.free_loads = {b: {"spring": e[0], "contact": e[1]} for b, e in self._external.items()}
         self.u_prev = np.zeros((len(self.parts), 3))  # Verlet: a free body's (u, v, omega) at n-1
         self.dt_prev = 0.0  # Verlet: the last step's dt (the leapfrog spans it and this one)
         self.now = self._empty()
@@ -144,8 +223,7 @@ class Bodies:
         return bool(self.moving)
 
     def _empty(self) -> BodyFrame:
-        n = len(self.parts)
-        frame = BodyFrame(*(np.zeros(n) for _ in FRAME_FIELDS))
+        frame = new_frame(np.zeros((len(FRAME_FIELDS), len(self.parts))))
         frame.x[:], frame.y[:] = self.rest_x, self.rest_y
         return frame
 
@@ -172,58 +250,33 @@ class Bodies:
         """The bodies' frame at time t within the current step (``stage``: 'half' or 'new',
         each its own buffer). A free body is stepped from the state now by ``dt`` (half of it
         for 'half'): ``fresh``, the loads of an evaluation at the step's start are in
-        ``sim.free_loads`` (else the half step predicts with the accelerations stored now);
+        ``sim.fluid_loads`` (else the half step predicts with the accelerations stored now);
         ``euler``: Verlet's restart step."""
         frame = self._stages[stage]
         self._fill(frame, t, sim)
-        for b in self.free:
-            self._step_free(frame, b, stage, dt, fresh, euler, sim)
+        if self.free:
+            if stage == "half":
+                mode = PREDICT_FRESH if fresh else PREDICT
+            elif self.leapfrog:
+                mode = LEAPFROG_EULER if euler else LEAPFROG
+            else:
+                mode = CORRECT
+            now, half, out = self.now.rows, self._stages["half"].rows, frame.rows
+            for b in self.free:
+                params, outline = self._dynamics[b]
+                step_free(mode, b, dt, self.dt_prev, params, outline, self.face_rows, now, half,
+                          out, sim.fluid_loads(b), self.u_prev, self._external[b])
         return frame
-
-    def _accelerations(self, frame, b, sim):
-        """A free body's accelerations in ``frame`` with the fluid's loads of its last
-        evaluation (its external loads kept for its record)."""
-        acc, external = self.parts[b].motion.accelerations(
-            frame.x[b], frame.y[b], frame.angle[b], frame.u[b], frame.v[b], frame.omega[b],
-            sim.fluid_loads(b), self.faces)
-        self.free_loads[b] = external
-        return acc
-
-    def _step_free(self, frame, b, stage, dt, fresh, euler, sim):
-        # in floats, component by component (the same operations as on 3-vectors, without
-        # numpy's cost per call: this runs at every stage of every step)
-        now = self.now
-        pos = (float(now.x[b]), float(now.y[b]), float(now.angle[b]))
-        vel = (float(now.u[b]), float(now.v[b]), float(now.omega[b]))
-        if stage == "half":  # the midpoint schemes' predictor
-            acc = (self._accelerations(now, b, sim) if fresh
-                   else (float(now.ax[b]), float(now.ay[b]), float(now.alpha[b])))
-            new_pos = tuple(p + 0.5 * dt * w for p, w in zip(pos, vel))
-            new_vel = tuple(w + 0.5 * dt * a for w, a in zip(vel, acc))
-        elif self.leapfrog:  # from the step's start
-            acc = self._accelerations(now, b, sim)
-            new_pos = tuple(p + dt * w + 0.5 * dt * dt * a for p, w, a in zip(pos, vel, acc))
-            # over the two steps it spans (the fluid's leapfrog takes 2 dt: the same while dt
-            # holds, exact for a steady acceleration when it does not)
-            new_vel = (tuple(w + dt * a for w, a in zip(vel, acc)) if euler else
-                       tuple(w0 + (self.dt_prev + dt) * a for w0, a in zip(self.u_prev[b], acc)))
-            self.u_prev[b] = vel
-        else:  # the corrector, from the middle's loads
-            acc = self._accelerations(self._stages["half"], b, sim)
-            new_vel = tuple(w + dt * a for w, a in zip(vel, acc))
-            new_pos = tuple(p + 0.5 * dt * (w + w1) for p, w, w1 in zip(pos, vel, new_vel))
-        frame.x[b], frame.y[b], frame.angle[b] = new_pos
-        frame.u[b], frame.v[b], frame.omega[b] = new_vel
-        frame.ax[b], frame.ay[b], frame.alpha[b] = acc
 
     def place(self, frame, x, y, vx, vy):
         if self.moving:
-            place_bodies(self.layout, frame, self.n_fluid, x, y, vx, vy)
+            lay = self.layout
+            place_bodies(lay.first, lay.end, lay.moving, lay.local_x, lay.local_y, frame.rows,
+                         self.n_fluid, x, y, vx, vy)
 
     def commit(self, frame, dt):
         """The step of ``dt`` is taken: ``frame`` is the state now."""
-        for a, b in zip(self.now, frame):
-            a[:] = b
+        self.now.rows[:] = frame.rows
         self.dt_prev = dt
 
     @property

@@ -41,14 +41,14 @@ def final_state(folder: Path) -> SimpleNamespace:
 
     from sphwave_cli.output.run_folder import read_run_folder
     from sphwave_cli.setup.geometry import build_scene
-    from sphwave_cli.solver.bodies import FRAME_FIELDS, BodyFrame
+    from sphwave_cli.solver.bodies import FRAME_FIELDS, new_frame
 
     folder = Path(folder)
     state, _ = read_checkpoint(folder / CHECKPOINT)
     case = case_from_dict(resolved_case(folder), source=str(folder / RESOLVED))
     # the bodies (the paddle among them) and where they were: for the guard's count
     parts = build_scene(case, read_run_folder(folder).case_dir).parts
-    frame = BodyFrame(*(state[f"body_{k}"] for k in FRAME_FIELDS))
+    frame = new_frame([state[f"body_{k}"] for k in FRAME_FIELDS])
     return SimpleNamespace(case=case, t=float(state["t"]), parts=parts, frame=frame,
                            **{k: state[k] for k in ("x", "y", "vx", "vy", "rho", "mass", "kind")})
 

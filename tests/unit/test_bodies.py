@@ -13,7 +13,7 @@ from sphwave_cli.motions.table import Table, read_table
 from sphwave_cli.motions.wavemaker import Flap
 from sphwave_cli.particles import Kind
 from sphwave_cli.setup.geometry import build_scene
-from sphwave_cli.solver.bodies import FRAME_FIELDS, BodyFrame, BodyLayout, place_bodies
+from sphwave_cli.solver.bodies import FRAME_FIELDS, BodyLayout, new_frame, place_bodies
 
 
 # ------------------------------------------------------------------------------ motions
@@ -98,11 +98,11 @@ def test_particles_are_placed_rigidly():
     n_fluid = 3
     layout = BodyLayout(np.array([0, 0]), np.array([0, 50]), np.array([1]),
                         np.ones(50, np.int64), local[:, 0].copy(), local[:, 1].copy())
-    frame = BodyFrame(*(np.zeros(2) for _ in FRAME_FIELDS))
+    frame = new_frame(np.zeros((len(FRAME_FIELDS), 2)))
     frame.x[1], frame.y[1], frame.angle[1] = 2.0, -1.0, 0.7
     frame.u[1], frame.v[1], frame.omega[1] = 0.3, -0.2, 1.5
     x, y, vx, vy = (np.full(n_fluid + 50, 9.0) for _ in range(4))
-    place_bodies(layout, frame, n_fluid, x, y, vx, vy)
+    place_bodies(*layout[:3], layout.local_x, layout.local_y, frame.rows, n_fluid, x, y, vx, vy)
     assert np.all(x[:n_fluid] == 9.0)  # the fluid untouched
     xy = np.column_stack([x[n_fluid:], y[n_fluid:]])
     d_now = np.linalg.norm(xy[:, None] - xy[None], axis=2)
