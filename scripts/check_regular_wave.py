@@ -305,10 +305,10 @@ def main(argv=None):
         args.bench = ROOT / "bench" / folder.case.name
     args.bench.parent.mkdir(parents=True, exist_ok=True)
     # the stem plus a suffix, not with_suffix: a stem like flap_wave_dx0.015 has a dot in it
-    md, csv = (args.bench.parent / f"{args.bench.name}{ext}" for ext in (".md", ".csv"))
+    md, table = (args.bench.parent / f"{args.bench.name}{ext}" for ext in (".md", ".csv"))
     md.write_text(text)
-    write_csv(csv, result.rows)
-    written = [md, csv]
+    write_csv(table, result.rows)
+    written = [md, table]
     if sf is not None:
         sf_csv = args.bench.parent / f"{args.bench.name}_stream_function.csv"
         write_csv(sf_csv, sf["rows"])
