@@ -232,9 +232,9 @@ def fill_sloped_beds(xy, walls, y_bottom, dx):
     The wall cut keeps a lattice point when it is at least dx/2 from the face, so above a slope
     the lowest particle of each column sits between dx/2 and 3 dx/2 above the face: on average a
     strip dx/2 thick with no water in it. The fluid settles into it in the first second, and the
-    volume it takes (0.05 m2 on the 5 m beach of cases/regular_wave.toml at dx = 0.02 m) leaves
-    the rest of the flume as a long wave: the still water's level at the gauges fell by 9 mm
-    and came back over a 10 s seiche (bench/beach_fill.md).
+    volume it takes (0.06 m2 on the 5 m beach of cases/regular_wave.toml at its dx = 0.025 m)
+    leaves the rest of the flume as a long wave: the still water's level at the gauges fell by
+    11.7 mm and came back over a seiche of 10-11 s (bench/flume_still_beach.md).
 
     In each lattice column above a bed face (``bed_faces``: no steeper than 1:1), the lowest
     ``FILL_ROWS`` particles and the gap g below them are shared out again: as many particles as
