@@ -226,6 +226,9 @@ def check(case_file, overrides):
     solids = [f"{p[k]} {k}" for k in ("wall", "paddle", "body") if p[k]]
     click.echo(f"  particles: {p['total']} ({p['fluid']} fluid, {', '.join(solids)})")
     d = scene.derived
+    if p["filled"]:
+        click.echo(f"  fluid filled down to the sloped beds (particles.fill_slopes): "
+                   f"{p['filled']} particles re-spaced, masses 0.75-1.5 rho0 dx^2")
     click.echo(f"  dx = {d.dx:g} m, {case.particles.kernel} kernel, h = {d.h:.4g} m, "
                f"c = {case.fluid.c:g} m/s, {_wall_model_text(case, d)}")
     click.echo(f"  Eq. 12 dt at the start = {est.dt:.4g} s (limited by {est.dt_limit})")

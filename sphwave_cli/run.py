@@ -91,10 +91,13 @@ def estimate(case: Case, scene: Scene) -> Estimate:
     steps = int(math.ceil(case.end_time / dt))
     n = len(scene.particles)
     evals = INTEGRATORS[ts.integrator].evaluations_per_step
-    kinds = scene.particles.kind
+    kinds, mass = scene.particles.kind, scene.particles.mass
+    m0 = scene.derived.rho0 * scene.derived.dx ** 2
     counts = {"fluid": int((kinds == Kind.FLUID).sum()), "wall": int((kinds == Kind.WALL).sum()),
               "paddle": int((kinds == Kind.PADDLE).sum()), "body": int((kinds == Kind.BODY).sum()),
-              "total": n}
+              "total": n,
+              # fluid re-spaced down to a sloped bed (setup.geometry.fill_sloped_beds)
+              "filled": int(((kinds == Kind.FLUID) & (np.abs(mass - m0) > 1e-9 * m0)).sum())}
     kernel = case.particles.kernel
     pairs = (case.particles.h_factor / CALIBRATION[kernel][0]) ** 2
     return Estimate(counts, scene.derived.h, dt, which, steps, steps * n * evals * pairs, kernel)

@@ -195,3 +195,20 @@ def test_numerical_failure_exits_3_and_keeps_the_last_good_state(tmp_path):
     assert np.isfinite(last.points).all()
     assert entries[-1][0] == pytest.approx(summary["sim_time"])
     assert not list(out.rglob("*.tmp"))
+
+
+def test_check_says_how_much_fluid_was_filled_down_to_the_beach():
+    """The regular flume (wave model): the beach's 200 lattice columns (x = 6-11 m at dx =
+    0.025 m) each re-space their lowest 3 particles and the gap below into 3 or 4; with
+    fill_slopes off, and in the dam break (no sloped bed), no such line."""
+    import re
+
+    res = run_cli("check", CASES / "regular_wave.toml")
+    assert res.returncode == 0, res.stderr
+    line = re.search(r"fluid filled down to the sloped beds \(particles.fill_slopes\): (\d+) "
+                     r"particles re-spaced", res.stdout)
+    assert line is not None, res.stdout
+    assert 3 * 180 <= int(line.group(1)) <= 4 * 200
+    off = run_cli("check", CASES / "regular_wave.toml", "--set", "particles.fill_slopes=false")
+    assert off.returncode == 0 and "filled down" not in off.stdout
+    assert "filled down" not in run_cli("check", CASES / "dambreak.toml").stdout
