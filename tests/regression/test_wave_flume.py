@@ -341,3 +341,22 @@ def test_motion_csv_velocity_is_the_derivative_of_position(tmp_path, case_file):
     rows = printed.stdout.strip().splitlines()[1:]
     assert len(rows) == int(case.end_time / 0.5) + 1
     np.testing.assert_allclose([float(r.split(",")[1]) for r in rows], x[::500], atol=1e-7)
+
+
+def test_still_water_over_the_beach_stays_at_its_level(tmp_path):
+    """cases/regular_wave.toml in still water (a micrometre's stroke) at dx = d/10, 2.5 s: the
+    mean level at every gauge, in 0.5 s means, stays within 2 mm of the still water (measured:
+    1.3 mm at most). On the bare lattice the fluid settled into the dx/2 gap above the 1:10
+    beach and the level at 4 m was down 8 mm by 2-2.5 s (10 mm by 3 s; at the shipped dx,
+    11.7 mm by 6 s: bench/flume_still_beach.md)."""
+    out = tmp_path / "still"
+    res = run_cli("run", REGULAR, "--out", out, "--quiet", "--threads", "1", "--end-time", "2.5",
+                  "--set", "particles.dx=0.05", "--set", "wavemaker.stroke=1e-6",
+                  "--set", "output.snapshots=false")
+    assert res.returncode == 0, res.stderr
+    header, data = read_gauge_csv(out / "gauges_elevation.csv")
+    t = data[:, 0]
+    for a in np.arange(0.0, 2.5, 0.5):
+        window = (t >= a) & (t < a + 0.5)
+        levels = data[window, 1:].mean(axis=0)
+        assert np.all(np.abs(levels) < 0.002), (a, dict(zip(header[1:], levels)))
