@@ -159,18 +159,6 @@ class Free(Motion):
         p[P_REACH], p[P_RADIUS] = self.contact_reach, self.outline_radius
         return p
 
-    def accelerations(self, x, y, angle, u, v, omega, fluid, faces):
-        """((ax, ay, alpha), external loads) of the body in the state (x, y, angle, u, v,
-        omega) of its reference point, with the fluid's load ``fluid`` = (Fx, Fy, Mz about the
-        reference point) of the same state and the fixed walls' faces ``faces`` (``face_table``)
-        for the contact; the external loads are {'spring': (Fx, Fy, Mz), 'contact': (Fx, Fy,
-        Mz)}. The solver calls the compiled ``free_accelerations`` itself."""
-        external = np.zeros((2, 3))
-        acc = free_accelerations(self.packed(), np.ascontiguousarray(self.outline_rel), faces,
-                                 x, y, angle, u, v, omega, float(fluid[0]), float(fluid[1]),
-                                 float(fluid[2]), external)
-        return acc, {"spring": external[0], "contact": external[1]}
-
 
 # The packed parameters of a free body (``Free.packed``), by index.
 (P_MASS, P_INERTIA, P_GX, P_GY, P_FX, P_FY, P_SURGE, P_HEAVE, P_ROLL, P_CX, P_CY, P_SPRING,
