@@ -488,3 +488,65 @@ def test_a_free_body_comes_to_rest_on_the_floor(tmp_path):
     dx = case.particles.dx
     assert bottom == pytest.approx(-CONTACT_PENETRATION * dx, abs=0.005 * dx)
     assert abs(f.v[b]) < 1e-3 and abs(f.angle[b]) < 1e-6 and abs(f.u[b]) < 1e-9
+
+
+# ------------------------------------------------------------------------------ free dynamics
+
+def _free_box(dofs=("surge", "heave", "roll"), spring=None, force=(0.0, 0.0), centre=(0.0, 0.0)):
+    """A 0.2 m x 0.1 m box of 10 kg/m, its reference point at the origin, inertia 0.5."""
+    from sphwave_cli.motions.free import Free, Params, Spring
+
+    params = Params(mass=10.0, dofs=list(dofs), force=list(force),
+                    spring=Spring(**spring) if spring else None)
+    outline = np.array([[-0.1, -0.05], [0.1, -0.05], [0.1, 0.05], [-0.1, 0.05]])
+    return Free(params, 10.0, 0.5, centre, (0.0, 0.0), outline, (0.0, -9.81), 0.01)
+
+
+def _accelerations(body, state, fluid=(0.0, 0.0, 0.0), faces=np.zeros((0, 2, 2))):
+    from sphwave_cli.motions.free import face_table, free_accelerations
+
+    external = np.full((2, 3), np.nan)
+    acc = free_accelerations(body.packed(), np.ascontiguousarray(body.outline_rel),
+                             face_table(faces), *state, *fluid, external)
+    return np.array(acc), external
+
+
+def test_free_accelerations_are_newtons_laws():
+    """Weight, a constant force and the fluid's load over the mass; the fluid's moment and the
+    weight's moment about a hinge away from the centre of mass over the inertia; a fixed degree
+    of freedom has none."""
+    box = _free_box(force=(2.0, 3.0))
+    acc, ext = _accelerations(box, (1.0, 2.0, 0.0, 0.0, 0.0, 0.0), fluid=(5.0, 60.0, 0.7))
+    np.testing.assert_allclose(acc, [(5.0 + 2.0) / 10.0, (60.0 + 3.0) / 10.0 - 9.81, 0.7 / 0.5],
+                               rtol=1e-14)
+    np.testing.assert_array_equal(ext, 0.0)  # no spring, no face
+    # turned by 90 degrees about a hinge 0.1 m left of the centre of mass: the centre is then
+    # 0.1 m above the hinge, and the weight has no moment; at 0 degrees its moment is
+    # r x F = 0.1 * (-98.1)
+    hinged = _free_box(dofs=("roll",), centre=(0.1, 0.0))
+    acc0, _ = _accelerations(hinged, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+    acc90, _ = _accelerations(hinged, (0.0, 0.0, math.pi / 2, 0.0, 0.0, 0.0))
+    np.testing.assert_allclose(acc0, [0.0, 0.0, 0.1 * 10.0 * -9.81 / 0.5], rtol=1e-14)
+    np.testing.assert_allclose(acc90, [0.0, 0.0, 0.0], atol=1e-12)
+
+
+def test_free_spring_and_contact_loads():
+    """A spring stretched 0.5 m past its rest length pulls k * 0.5 towards its anchor, less the
+    dashpot's c * v along it; a corner 1 mm behind the floor's face is pushed out of it by
+    contact_k * 1 mm along the face's normal (more when it moves in), and a body clear of
+    every face feels no contact."""
+    box = _free_box(spring={"anchor": [1.0, 0.0], "stiffness": 10.0, "damping": 2.0,
+                            "rest_length": 0.5})
+    acc, ext = _accelerations(box, (0.0, 0.0, 0.0, -0.3, 0.0, 0.0))
+    np.testing.assert_allclose(ext[0], [10.0 * 0.5 - 2.0 * -0.3, 0.0, 0.0], atol=1e-12)
+    assert acc[0] == pytest.approx((5.0 + 0.6) / 10.0)
+    floor = np.array([[[-5.0, 0.0], [5.0, 0.0]]])  # fluid on its left: above
+    free = _free_box()
+    # the box 1 mm into the floor: its two lower corners at y = -0.001, at rest
+    acc, ext = _accelerations(free, (0.0, 0.049, 0.0, 0.0, 0.0, 0.0), faces=floor)
+    np.testing.assert_allclose(ext[1], [0.0, 2 * free.contact_k * 0.001, 0.0], rtol=1e-9,
+                               atol=1e-9)
+    _, sinking = _accelerations(free, (0.0, 0.049, 0.0, 0.0, -0.01, 0.0), faces=floor)
+    assert sinking[1, 1] == pytest.approx(2 * (free.contact_k * 0.001 + free.contact_c * 0.01))
+    _, clear = _accelerations(free, (0.0, 0.2, 0.0, 0.0, -0.01, 0.0), faces=floor)
+    np.testing.assert_array_equal(clear[1], 0.0)
