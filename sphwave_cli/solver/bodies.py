@@ -197,10 +197,8 @@ class Bodies:
         self.paddle = next((k for k, p in enumerate(self.parts) if p.name == "paddle"), None)
         self.free = [k for k, p in enumerate(self.parts) if getattr(p.motion, "free", False)]
         # the fixed walls' faces, which a free body's outline cannot pass (motions.free)
-        self.faces = np.array([(a, b) for p in self.parts if not p.moves and p.count
-                               for face in p.faces for a, b in zip(face[:-1], face[1:])],
-                              dtype=float).reshape(-1, 2, 2)
-        self.face_rows = face_table(self.faces)
+        self.face_rows = face_table([(a, b) for p in self.parts if not p.moves and p.count
+                                     for face in p.faces for a, b in zip(face[:-1], face[1:])])
         # each free body's packed dynamics and outline (motions.free), and its external loads
         # (spring, contact) of its last evaluation, rows of the array the stage writes
         self._dynamics = {b: (self.parts[b].motion.packed(),
